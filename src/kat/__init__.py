@@ -1,0 +1,7 @@
+"""kat: keepaway transfer — rebuilds, runs and audits the neuro-evolution behaviour-transfer study."""
+
+from kat._numba_cache import configure_numba_cache
+
+__version__ = "0.1.0"
+
+configure_numba_cache()

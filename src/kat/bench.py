@@ -1,0 +1,101 @@
+"""Benchmarks: ``python -m kat.bench sim``.
+
+Speeds are measured in this process and printed next to a reference run (the plain-Python simulator
+on the same episodes), so the ratio, not the absolute figure, is what carries across machines.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from kat.sim import SimParams, Task, evaluate
+from kat.sim.batch import default_workers
+from kat.sim.reference import run_episode
+from kat.sim.task import THESIS_TASKS
+
+BASELINE_NAMES = ("hold", "random", "handcoded")
+
+
+def bench_sim(tasks: list[str], policies: list[str], episodes: int, reference_episodes: int, repeats: int,
+              seed: int, out=sys.stdout) -> list[dict]:
+    """Compiled kernel versus reference, per task and policy, on one core. Returns the rows printed."""
+    params = SimParams()
+    rows = []
+    header = (f"{'task':<5} {'policy':<10} {'kernel cyc/s':>13} {'kernel ep/s':>12} {'ref cyc/s':>10} "
+              f"{'ratio':>7} {'hold s':>7} {'passes':>7} {'episodes':>9}")
+    print(header, file=out)
+    for name in tasks:
+        task = Task.parse(name)
+        for policy in policies:
+            evaluate(task, policy, 4, seed, params)  # compile / load outside the timing
+            times = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                result = evaluate(task, policy, episodes, seed, params)
+                times.append(time.perf_counter() - start)
+            best = min(times)
+            cycles = int(result.hold_cycles.sum())
+            start = time.perf_counter()
+            ref_cycles = sum(run_episode(task, params, seed, e, policy)["hold_cycles"]
+                             for e in range(reference_episodes))
+            ref_time = time.perf_counter() - start
+            row = {
+                "task": task.name, "policy": policy,
+                "kernel_cycles_per_s": cycles / best, "kernel_episodes_per_s": episodes / best,
+                "reference_cycles_per_s": ref_cycles / ref_time,
+                "mean_hold_s": float(result.hold_seconds.mean()), "mean_passes": float(result.passes.mean()),
+                "episodes": episodes, "median_s": statistics.median(times),
+            }
+            row["ratio"] = row["kernel_cycles_per_s"] / row["reference_cycles_per_s"]
+            rows.append(row)
+            print(f"{task.name:<5} {policy:<10} {row['kernel_cycles_per_s']:>13,.0f} "
+                  f"{row['kernel_episodes_per_s']:>12,.0f} {row['reference_cycles_per_s']:>10,.0f} "
+                  f"{row['ratio']:>6.0f}x {row['mean_hold_s']:>7.2f} {row['mean_passes']:>7.2f} "
+                  f"{episodes:>9}", file=out, flush=True)
+    return rows
+
+
+def bench_threads(task: str, episodes: int, seed: int, out=sys.stdout) -> None:
+    """Throughput of the hand-coded policy with 1 thread versus every available core."""
+    workers = default_workers()
+    evaluate(task, "handcoded", 4, seed)
+    rates = {}
+    for w in sorted({1, workers}):
+        start = time.perf_counter()
+        result = evaluate(task, "handcoded", episodes, seed, workers=w)
+        rates[w] = result.hold_cycles.sum() / (time.perf_counter() - start)
+    for w, rate in rates.items():
+        print(f"{task} handcoded, {w} thread(s): {rate:,.0f} cycles/s ({rate / rates[1]:.2f}x one thread)",
+              file=out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m kat.bench", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="what", required=True)
+    sim = sub.add_parser("sim", help="simulator speed: compiled kernel versus the reference")
+    sim.add_argument("--tasks", nargs="+", default=list(THESIS_TASKS), type=lambda s: Task.parse(s).name)
+    sim.add_argument("--policies", nargs="+", default=list(BASELINE_NAMES), choices=BASELINE_NAMES)
+    sim.add_argument("--episodes", type=int, default=2000, help="kernel episodes per measurement (>= 1000)")
+    sim.add_argument("--reference-episodes", type=int, default=20)
+    sim.add_argument("--repeats", type=int, default=3, help="kernel timings per cell; the best is shown")
+    sim.add_argument("--seed", type=int, default=0)
+    sim.add_argument("--threads", action="store_true", help="also measure multi-threaded throughput")
+    args = parser.parse_args(argv)
+    if args.what == "sim":
+        if args.episodes < 1 or args.reference_episodes < 1 or args.repeats < 1:
+            parser.error("--episodes, --reference-episodes and --repeats must be positive")
+        bench_sim(args.tasks, args.policies, args.episodes, args.reference_episodes, args.repeats, args.seed)
+        if args.threads:
+            bench_threads("3v2", args.episodes, args.seed)
+    return 0
+
+
+if __name__ == "__main__":
+    np.seterr(all="raise")
+    raise SystemExit(main())

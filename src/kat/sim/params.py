@@ -1,0 +1,161 @@
+"""Simulator parameters: rcssserver constants, keepaway referee and behaviour settings.
+
+Defaults follow the thesis text (see docs/simulator.md and docs/fidelity.md);
+:meth:`SimParams.released` gives the released C# simulator's values where they differ.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+NOISE_SHAPES = ("square", "disc")
+BEV_VALUES = ("thesis", "released")
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """Every constant of the simulator; all are configurable."""
+
+    half_width: float = 10.0
+    player_speed_max: float = 1.05
+    player_accel_max: float = 1.0
+    player_decay: float = 0.4
+    dash_power_rate: float = 0.06
+    player_size: float = 0.3
+    kickable_margin: float = 0.7
+    inertia_moment: float = 5.0
+    ball_size: float = 0.085
+    ball_decay: float = 0.94
+    ball_speed_max: float = 3.0
+    ball_accel_max: float = 2.7
+    kick_power_rate: float = 0.027
+    max_power: float = 100.0
+    ball_rand: float = 0.05
+    kick_rand: float = 0.1
+    player_rand: float = 0.1
+    player_noise: bool = True
+    noise_shape: str = "square"
+    turnover_cycles: int = 4
+    max_cycles: int = 4500
+    turn_threshold_deg: float = 10.0
+    hold_tolerance: float = 0.1
+    getopen_radius: float = 1.5
+    cone_ratio: float = 0.3
+    hold_danger: float = 5.0
+    pass_end_speed: float = 1.2
+    pass_lead_cycles: int = 3
+    mark_distance: float = 4.0
+    mark_skip: float = 3.0
+    horizon: int = 32
+    bev_values: str = field(default="thesis")
+
+    def __post_init__(self) -> None:
+        if self.noise_shape not in NOISE_SHAPES:
+            raise ValueError(f"noise_shape must be one of {NOISE_SHAPES}, got {self.noise_shape!r}")
+        if self.bev_values not in BEV_VALUES:
+            raise ValueError(f"bev_values must be one of {BEV_VALUES}, got {self.bev_values!r}")
+        for name in ("turnover_cycles", "max_cycles", "horizon"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"{name} must be at least 1, got {getattr(self, name)!r}")
+        if self.pass_lead_cycles < 0:
+            raise ValueError(f"pass_lead_cycles must be >= 0, got {self.pass_lead_cycles!r}")
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "float" and not (np.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{f.name} must be a finite non-negative number, got {value!r}")
+        if not 0.0 < self.half_width:
+            raise ValueError("half_width must be positive")
+        if not 0.0 < self.ball_decay < 1.0 or not 0.0 <= self.player_decay < 1.0:
+            raise ValueError("ball_decay must lie in (0, 1) and player_decay in [0, 1)")
+
+    @classmethod
+    def released(cls, program: str = "neat") -> "SimParams":
+        """Values of the thesis's released simulator (no player noise, disc noise, turnover 20 or 5)."""
+        turnover = {"neat": 20, "rl": 20, "hyperneat": 5}[program]
+        return cls(player_noise=False, noise_shape="disc", turnover_cycles=turnover, bev_values="released")
+
+    @classmethod
+    def from_dict(cls, values: dict | None) -> "SimParams":
+        """Build from a (validated) config mapping; unknown keys are an error."""
+        values = dict(values or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown simulator parameter(s) {unknown}; known: {sorted(known)}")
+        return cls(**values)
+
+    def replace(self, **changes) -> "SimParams":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @property
+    def kickable_distance(self) -> float:
+        return self.player_size + self.kickable_margin + self.ball_size
+
+    @property
+    def hold_radius(self) -> float:
+        return self.player_size + self.ball_size + 0.7 * self.kickable_margin
+
+    def to_array(self) -> np.ndarray:
+        """The float64 parameter vector read by the compiled kernels (indices in this module), with the
+        derived constants (kickable distance, hold radius, cosine of the turn threshold) appended."""
+        values = [0.0] * N_PARAMS
+        values[P_KD] = self.kickable_distance
+        values[P_HOLD_R] = self.hold_radius
+        values[P_COS_TURN] = math.cos(self.turn_threshold_deg * math.pi / 180.0)
+        for name, index in _INDEX.items():
+            raw = getattr(self, name)
+            if name == "noise_shape":
+                raw = NOISE_SHAPES.index(raw)
+            elif name == "bev_values":
+                raw = BEV_VALUES.index(raw)
+            values[index] = float(raw)
+        return np.array(values, dtype=np.float64)
+
+
+_NAMES = [f.name for f in fields(SimParams)]
+_INDEX = {name: i for i, name in enumerate(_NAMES)}
+P_KD = len(_NAMES)  # derived: kickable distance
+P_HOLD_R = P_KD + 1  # derived: hold radius
+P_COS_TURN = P_KD + 2  # derived: cos(turn_threshold_deg)
+N_PARAMS = P_KD + 3
+
+# Indices into SimParams.to_array(), used by the kernels.
+P_HALF = _INDEX["half_width"]
+P_PSPEED = _INDEX["player_speed_max"]
+P_PACCEL = _INDEX["player_accel_max"]
+P_PDECAY = _INDEX["player_decay"]
+P_DASH_RATE = _INDEX["dash_power_rate"]
+P_PSIZE = _INDEX["player_size"]
+P_KMARGIN = _INDEX["kickable_margin"]
+P_INERTIA = _INDEX["inertia_moment"]
+P_BSIZE = _INDEX["ball_size"]
+P_BDECAY = _INDEX["ball_decay"]
+P_BSPEED = _INDEX["ball_speed_max"]
+P_BACCEL = _INDEX["ball_accel_max"]
+P_KICK_RATE = _INDEX["kick_power_rate"]
+P_MAXPOWER = _INDEX["max_power"]
+P_BRAND = _INDEX["ball_rand"]
+P_KRAND = _INDEX["kick_rand"]
+P_PRAND = _INDEX["player_rand"]
+P_PNOISE = _INDEX["player_noise"]
+P_NOISE_SHAPE = _INDEX["noise_shape"]
+P_TURNOVER = _INDEX["turnover_cycles"]
+P_MAX_CYCLES = _INDEX["max_cycles"]
+P_TURN_DEG = _INDEX["turn_threshold_deg"]
+P_HOLD_TOL = _INDEX["hold_tolerance"]
+P_GETOPEN_R = _INDEX["getopen_radius"]
+P_CONE = _INDEX["cone_ratio"]
+P_HOLD_DANGER = _INDEX["hold_danger"]
+P_PASS_END = _INDEX["pass_end_speed"]
+P_PASS_LEAD = _INDEX["pass_lead_cycles"]
+P_MARK_DIST = _INDEX["mark_distance"]
+P_MARK_SKIP = _INDEX["mark_skip"]
+P_HORIZON = _INDEX["horizon"]
+P_BEV = _INDEX["bev_values"]
