@@ -11,6 +11,7 @@ import numpy as np
 
 from kat.policies.decide import decide, needs_bev, needs_view13
 from kat.policies.table import Policy, PolicyTable
+from kat.sim.behaviours import prediction_tables
 from kat.sim.episode import begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
 from kat.sim.params import P_BEV, P_HORIZON, SimParams
@@ -51,10 +52,11 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     sums = np.zeros(N_SUMS)
     rng = np.zeros(4, dtype=np.uint64)
-    traj = np.zeros((horizon, 2))
+    tables = np.zeros((2, horizon))
+    prediction_tables(prm, tables)
     icyc = np.zeros(n, dtype=np.int64)
     acc = np.zeros((n + 1, 2))
-    inv = np.zeros((n, N_GRID))
+    inv = np.zeros((n + 1, N_GRID), dtype=np.float32)
     grid = np.zeros((5, N_GRID))
     order = np.zeros(n, dtype=np.int64)
     mates = np.zeros(n, dtype=np.int64)
@@ -77,7 +79,7 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
             if tracing and counters[C_CYCLE] < trace.shape[0]:
                 trace[counters[C_CYCLE]] = world
             action = -1
-            if begin_cycle(world, counters, sums, n_keepers, prm, traj, icyc):
+            if begin_cycle(world, counters, sums, n_keepers, prm, tables, icyc):
                 h = counters[C_HOLDER]
                 full_state_into(world, n_keepers, n_takers, h, mates, takers, full)
                 if want_view:
@@ -86,7 +88,7 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
                     bev_into(world, n_keepers, n_takers, h, mates, takers, released, bev)
                     keeper_cells_into(world, h, mates, n_keepers - 1, cells)
                 action = decide(kind, pf, pi, full, view, bev, cells, n_keepers, n_takers, rng)
-            finish_cycle(world, counters, n_keepers, prm, rng, traj, icyc, acc, inv, grid, order, action)
+            finish_cycle(world, counters, n_keepers, prm, rng, tables, icyc, acc, inv, grid, order, action)
         t = counters[C_CYCLE]
         if tracing and t < trace.shape[0]:
             trace[t] = world

@@ -38,42 +38,53 @@ _SIN45 = math.sqrt(0.5)
 
 
 @_jit
-def predict_and_intercept(world: np.ndarray, prm: np.ndarray, traj: np.ndarray, icyc: np.ndarray) -> None:
-    """Ball prediction and interception (steps 1-2 of a cycle): ``traj[m]`` is the ball's position m
-    cycles ahead without kicks or noise, ``icyc[i]`` the first m at which player i can reach it (H when
-    none). The trajectory is only extended as far as some player still needs it; rows beyond the
-    largest intercept cycle are left stale (nothing reads them)."""
-    n = world.shape[0] - 1
-    horizon = traj.shape[0]
+def prediction_tables(prm: np.ndarray, tables: np.ndarray) -> None:
+    """tables[0, m] = G_m = sum_{k<m} ball_decay^k (the ball's travel over m cycles per unit of
+    velocity) and tables[1, m] = (KD + m * player_speed_max)^2, for m = 0..H-1."""
+    decay = prm[P_BDECAY]
     kd = prm[P_KD]
     speed = prm[P_PSPEED]
-    decay = prm[P_BDECAY]
-    qx = world[n, X]
-    qy = world[n, Y]
-    ux = world[n, VX]
-    uy = world[n, VY]
-    for i in range(n):
-        icyc[i] = horizon
-    left = n
-    for m in range(horizon):
+    g = 0.0
+    power = 1.0
+    for m in range(tables.shape[1]):
         if m > 0:
-            qx += ux
-            qy += uy
-            ux *= decay
-            uy *= decay
-        traj[m, 0] = qx
-        traj[m, 1] = qy
+            g += power
+            power *= decay
+        tables[0, m] = g
         reach = kd + m * speed
-        r2 = reach * reach
-        for i in range(n):
-            if icyc[i] == horizon:
-                dx = qx - world[i, X]
-                dy = qy - world[i, Y]
-                if dx * dx + dy * dy <= r2:
-                    icyc[i] = m
-                    left -= 1
-        if left == 0:
-            break
+        tables[1, m] = reach * reach
+
+
+@_jit
+def predicted_ball(world: np.ndarray, tables: np.ndarray, m: int) -> tuple[float, float]:
+    """The ball's position ``min(m, H-1)`` cycles ahead without kicks or noise."""
+    n = world.shape[0] - 1
+    horizon = tables.shape[1]
+    g = tables[0, m if m < horizon else horizon - 1]
+    return world[n, X] + world[n, VX] * g, world[n, Y] + world[n, VY] * g
+
+
+@_jit
+def intercept_cycles(world: np.ndarray, tables: np.ndarray, icyc: np.ndarray) -> None:
+    """icyc[i] = the first m at which player i can reach the ball's predicted position (H when none):
+    |q_m - p_i|^2 <= (KD + m*speed)^2, expanded as a quadratic in G_m."""
+    n = world.shape[0] - 1
+    horizon = tables.shape[1]
+    bvx = world[n, VX]
+    bvy = world[n, VY]
+    cc = bvx * bvx + bvy * bvy
+    for i in range(n):
+        wx = world[n, X] - world[i, X]
+        wy = world[n, Y] - world[i, Y]
+        a = wx * wx + wy * wy
+        b = 2.0 * (wx * bvx + wy * bvy)
+        found = horizon
+        for m in range(horizon):
+            g = tables[0, m]
+            if a + g * (b + g * cc) <= tables[1, m]:
+                found = m
+                break
+        icyc[i] = found
 
 
 @_jit
@@ -87,16 +98,23 @@ def in_cone(ax: float, ay: float, gx: float, gy: float, tx: float, ty: float, ra
     return 0.0 < dot < ux * ux + uy * uy and abs(wx * uy - wy * ux) < ratio * dot
 
 
+_F32_ONE = np.float32(1.0)
+_F32_MIN_DIST = np.float32(0.01)
+_F32_INF = np.float32(np.inf)
+
+
 @_jit
 def grid_inverse_distances(world: np.ndarray, inv: np.ndarray) -> None:
-    """inv[j, g] = 1 / max(|p_j - g|, 0.01) for every player j and GetOpen point g."""
-    for j in range(inv.shape[0]):
+    """inv[j, g] = 1 / max(|p_j - g|, 0.01) in float32 for every player j and GetOpen point g (the
+    squared distance in float64, rounded; see docs/simulator.md)."""
+    for j in range(world.shape[0] - 1):
         px = world[j, X]
         py = world[j, Y]
         for g in range(N_GRID):
             dx = px - GRID_X[g]
             dy = py - GRID_Y[g]
-            inv[j, g] = 1.0 / max(math.sqrt(dx * dx + dy * dy), 0.01)
+            d2 = np.float32(dx * dx + dy * dy)
+            inv[j, g] = _F32_ONE / max(np.sqrt(d2), _F32_MIN_DIST)
 
 
 @_jit
@@ -126,19 +144,19 @@ def grid_validity(world: np.ndarray, n_keepers: int, ax: float, ay: float, ratio
 @_jit
 def get_open(world: np.ndarray, acc: np.ndarray, i: int, inv: np.ndarray, work: np.ndarray,
              prm: np.ndarray) -> None:
-    """GetOpen for keeper ``i``: go to the least congested valid grid point (``inv`` from
-    grid_inverse_distances, validity in ``work[0]`` from grid_validity); near it, face the ball."""
+    """GetOpen for keeper ``i``: go to the least congested valid grid point (``inv`` (n + 1, 25) float32
+    from grid_inverse_distances, validity in ``work[0]`` from grid_validity); near it, face the ball."""
     n = world.shape[0] - 1
     valid = work[0]
-    cong = work[1]
+    cong = inv[n]  # the spare last row of inv is the float32 congestion work row
     for g in range(N_GRID):
-        cong[g] = 0.0 if valid[g] != 0.0 else math.inf
+        cong[g] = np.float32(0.0) if valid[g] != 0.0 else _F32_INF
     for j in range(n):
         if j != i:
             for g in range(N_GRID):
                 cong[g] += inv[j, g]
     best = -1
-    best_cong = math.inf
+    best_cong = _F32_INF
     for g in range(N_GRID):
         if cong[g] < best_cong:
             best = g
@@ -292,10 +310,8 @@ def mark(world: np.ndarray, acc: np.ndarray, j: int, k: int, prm: np.ndarray, co
 
 
 @_jit
-def intercept(
-    world: np.ndarray, acc: np.ndarray, i: int, traj: np.ndarray, icyc: np.ndarray, prm: np.ndarray,
-    cos_turn: float,
-) -> None:
+def intercept(world: np.ndarray, acc: np.ndarray, i: int, tables: np.ndarray, icyc: np.ndarray,
+              prm: np.ndarray, cos_turn: float) -> None:
     """Run to the point where the ball can first be reached."""
-    m = min(icyc[i], traj.shape[0] - 1)
-    move_to(world, acc, i, traj[m, 0], traj[m, 1], prm, cos_turn)
+    tx, ty = predicted_ball(world, tables, icyc[i])
+    move_to(world, acc, i, tx, ty, prm, cos_turn)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from kat.sim.behaviours import prediction_tables
 from kat.sim.episode import begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
 from kat.sim.params import P_HORIZON, SimParams
@@ -27,16 +28,16 @@ from kat.sim.task import Task
 
 @nb.njit(cache=True, nogil=True)
 def advance(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.ndarray, n_keepers: int,
-            prm: np.ndarray, traj: np.ndarray, icyc: np.ndarray, acc: np.ndarray, inv: np.ndarray,
+            prm: np.ndarray, tables: np.ndarray, icyc: np.ndarray, acc: np.ndarray, inv: np.ndarray,
             grid: np.ndarray, order: np.ndarray, action: int) -> bool:
     """Apply the pending decision ``action`` (-1 when none is pending, e.g. right after reset), then
     play cycles until the next decision (returns True) or the end of the episode (returns False)."""
     if action >= 0:
-        finish_cycle(world, counters, n_keepers, prm, rng, traj, icyc, acc, inv, grid, order, action)
+        finish_cycle(world, counters, n_keepers, prm, rng, tables, icyc, acc, inv, grid, order, action)
     while counters[C_END] == 0:
-        if begin_cycle(world, counters, sums, n_keepers, prm, traj, icyc):
+        if begin_cycle(world, counters, sums, n_keepers, prm, tables, icyc):
             return True
-        finish_cycle(world, counters, n_keepers, prm, rng, traj, icyc, acc, inv, grid, order, -1)
+        finish_cycle(world, counters, n_keepers, prm, rng, tables, icyc, acc, inv, grid, order, -1)
     return False
 
 
@@ -69,6 +70,7 @@ class KeepawayEnv:
         n = self.task.n_players
         self.world, self.counters, self.sums, self.rng = new_state(n)
         self._scratch = new_scratch(n, int(self._prm[P_HORIZON]))
+        prediction_tables(self._prm, self._scratch[0])
         self._mates = np.zeros(n, dtype=np.int64)
         self._takers = np.zeros(n, dtype=np.int64)
         self._pending = False

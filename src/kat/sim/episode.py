@@ -17,7 +17,8 @@ from kat.sim.behaviours import (
     mark,
     mark_target,
     pass_ball,
-    predict_and_intercept,
+    intercept_cycles,
+    predicted_ball,
 )
 from kat.sim.observe import sort_by_distance
 from kat.sim.params import P_CONE, P_COS_TURN, P_HALF, P_HOLD_R, P_KD, P_MAX_CYCLES, P_TURNOVER
@@ -106,7 +107,7 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
 
 @_jit
 def begin_cycle(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, n_keepers: int, prm: np.ndarray,
-                traj: np.ndarray, icyc: np.ndarray) -> bool:
+                tables: np.ndarray, icyc: np.ndarray) -> bool:
     """Steps 0-3 of a cycle (measures, ball prediction, interception, possession). Returns whether the
     keeper with the ball must take a decision before :func:`finish_cycle`."""
     n = world.shape[0] - 1
@@ -125,7 +126,7 @@ def begin_cycle(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, n_kee
     sums[S_DISPERSION] += disp / n_keepers
     sums[S_BALL_CENTRE] += math.sqrt(world[n, X] * world[n, X] + world[n, Y] * world[n, Y])
 
-    predict_and_intercept(world, prm, traj, icyc)
+    intercept_cycles(world, tables, icyc)
     kd = prm[P_KD]
     kd2 = kd * kd
     bx = world[n, X]
@@ -163,13 +164,12 @@ def begin_cycle(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, n_kee
 
 @_jit
 def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.ndarray, rng: np.ndarray,
-                 traj: np.ndarray, icyc: np.ndarray, acc: np.ndarray, inv: np.ndarray, grid: np.ndarray,
+                 tables: np.ndarray, icyc: np.ndarray, acc: np.ndarray, inv: np.ndarray, grid: np.ndarray,
                  order: np.ndarray, action: int) -> None:
     """Steps 4-8 of a cycle: every player's command (``action`` is the holder's decision when
     begin_cycle asked for one), movement, collisions and the referee. ``grid`` (5, 25) is work space
     for GetOpen (point validity, congestion)."""
     n = world.shape[0] - 1
-    horizon = traj.shape[0]
     for k in range(n + 1):
         acc[k, 0] = 0.0
         acc[k, 1] = 0.0
@@ -178,9 +178,7 @@ def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: n
     c = counters[C_CONTROL]
     f = counters[C_FASTEST]
     t = counters[C_CYCLE]
-    m = icyc[f] if icyc[f] < horizon - 1 else horizon - 1
-    ax = traj[m, 0]
-    ay = traj[m, 1]
+    ax, ay = predicted_ball(world, tables, icyc[f])
     radius = prm[P_HOLD_R]
     grid_ready = False
 
@@ -205,7 +203,7 @@ def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: n
                     counters[C_PASS_CYCLE] = t
                     pass_ball(world, acc, i, target, prm, rng)
         elif i == f:
-            intercept(world, acc, i, traj, icyc, prm, cos_turn)
+            intercept(world, acc, i, tables, icyc, prm, cos_turn)
         else:
             if not grid_ready:
                 grid_inverse_distances(world, inv)
@@ -237,12 +235,12 @@ def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: n
                 if k >= 0:
                     mark(world, acc, j, k, prm, cos_turn)
                 else:
-                    intercept(world, acc, j, traj, icyc, prm, cos_turn)
+                    intercept(world, acc, j, tables, icyc, prm, cos_turn)
                 continue
         if c >= 0:
             turn_to(world, j, bx, by, prm)
         else:
-            intercept(world, acc, j, traj, icyc, prm, cos_turn)
+            intercept(world, acc, j, tables, icyc, prm, cos_turn)
 
     move_all(world, acc, prm, rng)
     collide(world, prm)

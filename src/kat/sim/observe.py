@@ -90,15 +90,19 @@ def _state_of(xy: np.ndarray, h: int, mates: np.ndarray, nm: int, takers: np.nda
         i = mates[a]
         x1 = xy[i, 0] - xy[h, 0]
         y1 = xy[i, 1] - xy[h, 1]
-        best = math.inf
+        # smallest angle: compare (dot, |cross|) pairs by their own cross product, one atan2 at the end
+        best_dot = 0.0
+        best_cr = 0.0
         for b in range(nt):
             j = takers[b]
             x2 = xy[j, 0] - xy[h, 0]
             y2 = xy[j, 1] - xy[h, 1]
-            ang = math.atan2(abs(x1 * y2 - y1 * x2), x1 * x2 + y1 * y2) * _RAD2DEG
-            if ang < best:
-                best = ang
-        out[k] = best
+            cr = abs(x1 * y2 - y1 * x2)
+            dot = x1 * x2 + y1 * y2
+            if b == 0 or cr * best_dot < best_cr * dot:
+                best_dot = dot
+                best_cr = cr
+        out[k] = math.atan2(best_cr, best_dot) * _RAD2DEG
         k += 1
 
 

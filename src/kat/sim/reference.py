@@ -402,22 +402,23 @@ class ReferenceEpisode:
         self.disp_sum += sum(_dist(self.pos[i], centroid) for i in range(K)) / K
         self.ball_centre_sum += self.ball.norm()
 
-        # 1. ball prediction
+        # 1. ball prediction: q_m = pb + vb * G_m with G_m = sum of decay^k, k < m
         H = p.horizon
-        q = [self.ball]
-        u = self.ball_vel
-        for _ in range(1, H):
-            q.append(q[-1] + u)
-            u = u * p.ball_decay
-        self._q = q
+        self._g = g = self._prediction_factors()
+        self._q = [Vec2(self.ball.x + self.ball_vel.x * gm, self.ball.y + self.ball_vel.y * gm) for gm in g]
 
-        # 2. interception
+        # 2. interception: |q_m - p_i|^2 <= (KD + m*s)^2, expanded
+        vb = self.ball_vel
+        cc = vb.dot(vb)
         c = []
         for i in range(n):
+            w = self.ball - self.pos[i]
+            a = w.dot(w)
+            b = 2.0 * w.dot(vb)
             ci = H
             for m in range(H):
                 reach = self.KD + m * p.player_speed_max
-                if (q[m] - self.pos[i]).norm2() <= reach * reach:
+                if a + g[m] * (b + g[m] * cc) <= reach * reach:
                     ci = m
                     break
             c.append(ci)
@@ -437,6 +438,14 @@ class ReferenceEpisode:
         self._needs_decision = h >= 0 and not self._following_through(h)
         self._begun = True
         return self._needs_decision
+
+    def _prediction_factors(self) -> list[float]:
+        """G_m = sum_{k<m} ball_decay^k for m = 0..H-1 (by repeated addition and multiplication)."""
+        g, power = [0.0], 1.0
+        for _ in range(1, self.params.horizon):
+            g.append(g[-1] + power)
+            power *= self.params.ball_decay
+        return g
 
     def _closest_kickable(self, players: range, kd2: float) -> int:
         best, best_d = -1, math.inf
@@ -692,10 +701,12 @@ class ReferenceEpisode:
                 g = Vec2(gx, gy)
                 if any(_in_cone(a, g, tp, p.cone_ratio) for tp in takers):
                     continue
-                cong = 0.0
+                # congestion is evaluated in single precision (docs/simulator.md, GetOpen)
+                cong = np.float32(0.0)
                 for j in range(self.n):
                     if j != i:
-                        cong += 1.0 / max(_dist(self.pos[j], g), 0.01)
+                        d2 = np.float32((self.pos[j] - g).norm2())
+                        cong = cong + np.float32(1.0) / max(np.sqrt(d2), np.float32(0.01))
                 if cong < best_cong:
                     best, best_cong = g, cong
         target = best if best is not None else Vec2(0.0, 0.0)

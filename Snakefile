@@ -1,0 +1,17 @@
+# kat: the keepaway transfer study as a Snakemake workflow.
+# Validates the configuration, includes the rule files, and defines `all`.
+
+from snakemake.utils import validate
+
+configfile: "config/config.yaml"
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/baselines.smk"
+
+
+rule all:
+    input:
+        baseline_outputs(),

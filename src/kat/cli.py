@@ -1,0 +1,102 @@
+"""The ``kat`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import yaml
+
+import kat
+
+
+def _sim_params(path: str | None):
+    from kat.sim import SimParams
+
+    if not path:
+        return SimParams()
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise SystemExit(f"kat: cannot read simulator parameters from {path}: {exc}") from None
+    if not isinstance(data, dict):
+        raise SystemExit(f"kat: {path} must hold a mapping of simulator parameters")
+    data = data.get("sim", data)
+    try:
+        return SimParams.from_dict(data)
+    except (TypeError, ValueError) as exc:
+        raise SystemExit(f"kat: bad simulator parameters in {path}: {exc}") from None
+
+
+def cmd_sim(args: argparse.Namespace) -> int:
+    """Play episodes of a baseline policy and summarise them (optionally save them as Parquet)."""
+    from kat.io import write_parquet
+    from kat.policies import make_baseline
+    from kat.sim import Task, evaluate
+    from kat.sim.batch import default_workers
+
+    try:
+        task = Task.parse(args.task)
+        policy = make_baseline(args.policy)
+    except ValueError as exc:
+        raise SystemExit(f"kat sim: {exc}") from None
+    if args.episodes < 1:
+        raise SystemExit("kat sim: --episodes must be at least 1")
+    if args.seed < 0:
+        raise SystemExit("kat sim: --seed must be non-negative")
+    params = _sim_params(args.params)
+    workers = args.workers or default_workers()
+    result = evaluate(task, policy, args.episodes, args.seed, params, workers=workers)
+    frame = result.to_frame()
+    hold = frame["hold_seconds"]
+    ends = frame["end_reason"].value_counts().to_dict()
+    print(f"{task.name} {policy.name}: {len(frame)} episodes, seed {args.seed}")
+    print(f"  hold time  {hold.mean():.2f} s (sd {hold.std(ddof=1) if len(hold) > 1 else 0.0:.2f}, "
+          f"median {hold.median():.1f})")
+    print(f"  passes     {frame['passes'].mean():.2f} per episode")
+    print(f"  dispersion {frame['dispersion'].mean():.2f} m, ball to centre {frame['ball_centre'].mean():.2f} m")
+    print("  ended by   " + ", ".join(f"{k} {v}" for k, v in ends.items()))
+    if args.out:
+        meta = {"task": task.name, "policy": policy.name, "seed": args.seed, "episodes": args.episodes,
+                "sim": params.to_dict(), "kat_version": kat.__version__}
+        write_parquet(frame, args.out, meta)
+        print(f"  wrote {args.out}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from kat.bench import main as bench_main
+
+    return bench_main(args.rest)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="kat", description="keepaway transfer: the study's command line")
+    parser.add_argument("--version", action="version", version=f"kat {kat.__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    sim = sub.add_parser("sim", help="play keepaway episodes with a baseline policy")
+    sim.add_argument("--task", default="3v2", help="KvT, e.g. 3v2 or 6v5 (K >= 3, T >= 2)")
+    sim.add_argument("--policy", default="handcoded", help="hold, random or handcoded")
+    sim.add_argument("--episodes", type=int, default=1000)
+    sim.add_argument("--seed", type=int, default=0)
+    sim.add_argument("--params", help="YAML file of simulator parameters (a mapping, or a config with 'sim:')")
+    sim.add_argument("--workers", type=int, default=0, help="threads (default: all available cores)")
+    sim.add_argument("--out", help="write the episodes to this Parquet file")
+    sim.set_defaults(func=cmd_sim)
+
+    bench = sub.add_parser("bench", help="benchmarks (same as python -m kat.bench)", add_help=False)
+    bench.add_argument("rest", nargs=argparse.REMAINDER)
+    bench.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,62 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: kat workflow configuration
+type: object
+additionalProperties: false
+properties:
+  tasks:
+    description: keepaway tasks, written KvT (K >= 3 keepers, T >= 2 takers)
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string, pattern: "^[0-9]+v[0-9]+$"}
+  sim:
+    description: simulator parameters (kat.sim.SimParams); omitted keys take their defaults
+    type: object
+    additionalProperties: false
+    properties:
+      half_width: {type: number, exclusiveMinimum: 0, description: half the side of the square field (m)}
+      player_speed_max: {type: number, minimum: 0}
+      player_accel_max: {type: number, minimum: 0}
+      player_decay: {type: number, minimum: 0, exclusiveMaximum: 1}
+      dash_power_rate: {type: number, minimum: 0}
+      player_size: {type: number, minimum: 0}
+      kickable_margin: {type: number, exclusiveMinimum: 0}
+      inertia_moment: {type: number, minimum: 0}
+      ball_size: {type: number, minimum: 0}
+      ball_decay: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      ball_speed_max: {type: number, minimum: 0}
+      ball_accel_max: {type: number, minimum: 0}
+      kick_power_rate: {type: number, exclusiveMinimum: 0}
+      max_power: {type: number, exclusiveMinimum: 0}
+      ball_rand: {type: number, minimum: 0, description: ball movement noise}
+      kick_rand: {type: number, minimum: 0, description: kick noise}
+      player_rand: {type: number, minimum: 0, description: player movement noise (when player_noise)}
+      player_noise: {type: boolean, description: apply player movement noise (thesis text; the released code did not)}
+      noise_shape: {enum: [square, disc], description: movement noise uniform in the square (rcssserver) or the disc}
+      turnover_cycles: {type: integer, minimum: 1, description: cycles of taker control that end an episode}
+      max_cycles: {type: integer, minimum: 1, description: episode cap (Table 4.4 iterations per trial)}
+      turn_threshold_deg: {type: number, minimum: 0, maximum: 180}
+      hold_tolerance: {type: number, minimum: 0}
+      getopen_radius: {type: number, minimum: 0}
+      cone_ratio: {type: number, minimum: 0}
+      hold_danger: {type: number, minimum: 0}
+      pass_end_speed: {type: number, minimum: 0}
+      pass_lead_cycles: {type: integer, minimum: 0}
+      mark_distance: {type: number, minimum: 0}
+      mark_skip: {type: number, minimum: 0}
+      horizon: {type: integer, minimum: 1, description: cycles of ball prediction for interception}
+      bev_values: {enum: [thesis, released], description: bird's-eye-view painting values}
+  baselines:
+    description: fixed keeper policies evaluated in every task
+    type: object
+    additionalProperties: false
+    required: [policies, episodes, seed]
+    properties:
+      policies:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [hold, random, handcoded]}
+      episodes: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
+required: [tasks, sim, baselines]
