@@ -12,10 +12,9 @@ import math
 import numpy as np
 import pytest
 
-# Implementations under test. The compiled implementation "kernel" will be added to this list by the
-# kernel author: its module kat.sim.observe exposes full_state, view13, bev and handcoded_action with the
-# same signatures as the functions of kat.sim.reference.
-IMPLEMENTATIONS = ["reference"]
+# Implementations under test: the plain-Python reference and the compiled kernel (kat.sim.observe, with the
+# hand-coded policy in kat.policies.baselines); both expose the same signatures.
+IMPLEMENTATIONS = ["reference", "kernel"]
 
 _MODULES = {"reference": "kat.sim.reference", "kernel": "kat.sim.observe"}
 # functions that an implementation keeps in another module (looked up only when its main module lacks them)

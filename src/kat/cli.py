@@ -55,7 +55,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
     print(f"  hold time  {hold.mean():.2f} s (sd {hold.std(ddof=1) if len(hold) > 1 else 0.0:.2f}, "
           f"median {hold.median():.1f})")
     print(f"  passes     {frame['passes'].mean():.2f} per episode")
-    print(f"  dispersion {frame['dispersion'].mean():.2f} m, ball to centre {frame['ball_centre'].mean():.2f} m")
+    print(f"  dispersion {frame['dispersion'].mean():.2f} m, "
+          f"ball to centre {frame['ball_centre'].mean():.2f} m")
     print("  ended by   " + ", ".join(f"{k} {v}" for k, v in ends.items()))
     if args.out:
         meta = {"task": task.name, "policy": policy.name, "seed": args.seed, "episodes": args.episodes,
@@ -81,7 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--policy", default="handcoded", help="hold, random or handcoded")
     sim.add_argument("--episodes", type=int, default=1000)
     sim.add_argument("--seed", type=int, default=0)
-    sim.add_argument("--params", help="YAML file of simulator parameters (a mapping, or a config with 'sim:')")
+    sim.add_argument("--params",
+                     help="YAML file of simulator parameters (a mapping, or a config with 'sim:')")
     sim.add_argument("--workers", type=int, default=0, help="threads (default: all available cores)")
     sim.add_argument("--out", help="write the episodes to this Parquet file")
     sim.set_defaults(func=cmd_sim)

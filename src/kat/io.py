@@ -14,7 +14,7 @@ import pyarrow.parquet as pq
 
 
 @contextmanager
-def atomic_path(path: "str | os.PathLike"):
+def atomic_path(path: str | os.PathLike):
     """Yield a temporary path next to ``path``; on success it replaces ``path``, on error it is removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -28,7 +28,7 @@ def atomic_path(path: "str | os.PathLike"):
         raise
 
 
-def write_parquet(frame, path: "str | os.PathLike", metadata: dict | None = None) -> Path:
+def write_parquet(frame, path: str | os.PathLike, metadata: dict | None = None) -> Path:
     """Write a pandas DataFrame as Parquet atomically; ``metadata`` (JSON-serialisable) goes into the
     schema metadata under the key ``kat``."""
     table = pa.Table.from_pandas(frame, preserve_index=False)
@@ -41,7 +41,7 @@ def write_parquet(frame, path: "str | os.PathLike", metadata: dict | None = None
     return Path(path)
 
 
-def read_parquet_metadata(path: "str | os.PathLike") -> dict:
+def read_parquet_metadata(path: str | os.PathLike) -> dict:
     """The ``kat`` schema metadata of a Parquet file written by :func:`write_parquet` ({} if none)."""
     raw = (pq.read_schema(path).metadata or {}).get(b"kat")
     return json.loads(raw) if raw else {}

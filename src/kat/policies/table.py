@@ -29,7 +29,7 @@ class PolicyTable:
     ints: np.ndarray
 
     @classmethod
-    def pack(cls, policies: "list[Policy]") -> "PolicyTable":
+    def pack(cls, policies: list[Policy]) -> PolicyTable:
         if not policies:
             raise ValueError("a policy table needs at least one policy")
         kinds = np.array([p.kind for p in policies], dtype=np.int64)

@@ -150,7 +150,7 @@ def _as_table(policies) -> PolicyTable:
     return PolicyTable.pack(list(policies))
 
 
-def evaluate(task: "Task | str", policies, n_episodes: int, seed: int, params: SimParams | None = None,
+def evaluate(task: Task | str, policies, n_episodes: int, seed: int, params: SimParams | None = None,
              first_episode: int = 0, episode_policy: np.ndarray | None = None,
              workers: int = 1) -> EpisodeResults:
     """Play ``n_episodes`` episodes (indices ``first_episode..``) under ``seed``.
@@ -210,7 +210,7 @@ def default_workers() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
-def trace_episode(task: "Task | str", policy, seed: int, episode_index: int,
+def trace_episode(task: Task | str, policy, seed: int, episode_index: int,
                   params: SimParams | None = None) -> tuple[np.ndarray, EpisodeResults]:
     """One episode with its world array (players then ball; x, y, vx, vy, body x, body y) at the start
     of every cycle and after the last: shape (hold_cycles + 1, K + T + 1, 6)."""

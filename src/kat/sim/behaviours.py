@@ -11,8 +11,8 @@ import numpy as np
 from kat.sim.params import (
     P_BDECAY,
     P_BSPEED,
-    P_COS_TURN,
     P_CONE,
+    P_COS_TURN,
     P_GETOPEN_R,
     P_HOLD_DANGER,
     P_HOLD_TOL,

@@ -60,7 +60,7 @@ class KeepawayEnv:
     True
     """
 
-    def __init__(self, task: "Task | str", params: SimParams | None = None, seed: int = 0) -> None:
+    def __init__(self, task: Task | str, params: SimParams | None = None, seed: int = 0) -> None:
         if seed < 0:
             raise ValueError(f"seed must be non-negative, got {seed}")
         self.task = Task.parse(task)

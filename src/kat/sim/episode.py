@@ -14,10 +14,10 @@ from kat.sim.behaviours import (
     grid_validity,
     hold_ball,
     intercept,
+    intercept_cycles,
     mark,
     mark_target,
     pass_ball,
-    intercept_cycles,
     predicted_ball,
 )
 from kat.sim.observe import sort_by_distance
@@ -156,7 +156,8 @@ def begin_cycle(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, n_kee
     counters[C_HOLDER] = holder
     counters[C_CONTROL] = control
     counters[C_FASTEST] = fastest
-    follow = holder >= 0 and counters[C_PASS_KICKER] == holder and counters[C_PASS_CYCLE] == counters[C_CYCLE] - 1
+    follow = (holder >= 0 and counters[C_PASS_KICKER] == holder
+              and counters[C_PASS_CYCLE] == counters[C_CYCLE] - 1)
     decide = holder >= 0 and not follow
     counters[C_DECIDE] = 1 if decide else 0
     return decide

@@ -116,7 +116,8 @@ def full_state_into(xy: np.ndarray, n_keepers: int, n_takers: int, h: int, mates
 
 
 @_jit
-def view13_from_orders(xy: np.ndarray, h: int, mates: np.ndarray, takers: np.ndarray, out: np.ndarray) -> None:
+def view13_from_orders(xy: np.ndarray, h: int, mates: np.ndarray, takers: np.ndarray,
+                       out: np.ndarray) -> None:
     """The 13-value view over the two closest teammates and takers (orders from full_state_into)."""
     _state_of(xy, h, mates, 2, takers, 2, out)
 

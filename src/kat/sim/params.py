@@ -67,19 +67,19 @@ class SimParams:
             value = getattr(self, f.name)
             if f.type == "float" and not (np.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{f.name} must be a finite non-negative number, got {value!r}")
-        if not 0.0 < self.half_width:
+        if not self.half_width > 0.0:
             raise ValueError("half_width must be positive")
         if not 0.0 < self.ball_decay < 1.0 or not 0.0 <= self.player_decay < 1.0:
             raise ValueError("ball_decay must lie in (0, 1) and player_decay in [0, 1)")
 
     @classmethod
-    def released(cls, program: str = "neat") -> "SimParams":
+    def released(cls, program: str = "neat") -> SimParams:
         """Values of the thesis's released simulator (no player noise, disc noise, turnover 20 or 5)."""
         turnover = {"neat": 20, "rl": 20, "hyperneat": 5}[program]
         return cls(player_noise=False, noise_shape="disc", turnover_cycles=turnover, bev_values="released")
 
     @classmethod
-    def from_dict(cls, values: dict | None) -> "SimParams":
+    def from_dict(cls, values: dict | None) -> SimParams:
         """Build from a (validated) config mapping; unknown keys are an error."""
         values = dict(values or {})
         known = {f.name for f in fields(cls)}
@@ -88,7 +88,7 @@ class SimParams:
             raise ValueError(f"unknown simulator parameter(s) {unknown}; known: {sorted(known)}")
         return cls(**values)
 
-    def replace(self, **changes) -> "SimParams":
+    def replace(self, **changes) -> SimParams:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:

@@ -152,7 +152,8 @@ def kick(
 
 
 @_jit
-def _accelerate(world: np.ndarray, k: int, ax: float, ay: float, speed_max: float) -> tuple[float, float, float]:
+def _accelerate(world: np.ndarray, k: int, ax: float, ay: float,
+                speed_max: float) -> tuple[float, float, float]:
     """v + a with the speed capped: returns (vx, vy, |v|)."""
     vx = world[k, VX] + ax
     vy = world[k, VY] + ay

@@ -639,7 +639,8 @@ class ReferenceEpisode:
         if b.dot(d) < dist * self.cos_turn:
             self._turn_to(i, target)
         else:
-            accel = min(self.params.player_accel_max, max(0.0, b.dot(d - self.vel[i])))
+            a_dash = min(self.params.player_accel_max, self.params.max_power * self.params.dash_power_rate)
+            accel = min(a_dash, max(0.0, b.dot(d - self.vel[i])))
             self._dash[i] = b * accel
 
     def _kick(self, i: int, target_vel: Vec2) -> None:

@@ -56,7 +56,8 @@ def new_state(n_players: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
 def new_scratch(n_players: int, horizon: int) -> tuple[np.ndarray, ...]:
     """Per-cycle work arrays: prediction tables (2, H) (fill them with behaviours.prediction_tables),
     intercept cycles (n,), accelerations (n + 1, 2),
-    float32 inverse distances to the GetOpen grid plus a work row (n + 1, 25), GetOpen work space (5, 25), a player order (n,)."""
+    float32 inverse distances to the GetOpen grid plus a work row (n + 1, 25), GetOpen work space
+    (5, 25), a player order (n,)."""
     return (
         np.zeros((2, horizon)),
         np.zeros(n_players, dtype=np.int64),

@@ -29,7 +29,7 @@ class Task:
             raise ValueError(f"task {self.name} has more than 16 players; the 20 m field is too crowded")
 
     @classmethod
-    def parse(cls, name: "str | Task") -> "Task":
+    def parse(cls, name: str | Task) -> Task:
         """Parse ``"3v2"`` or ``"3vs2"`` (or pass a Task through)."""
         if isinstance(name, Task):
             return name
