@@ -1,8 +1,15 @@
 """Keeper policies that run inside the compiled episode loop.
 
 A policy is plain data: a kind (an integer the kernel dispatches on) plus float and integer parameter
-arrays. The fixed baselines live in :mod:`kat.policies.baselines`; evolved networks (NEAT, HyperNEAT)
-add kinds of their own.
+arrays. The fixed baselines live in :mod:`kat.policies.baselines`. A new controller (a compiled NEAT
+network, a HyperNEAT substrate) plugs in by
+
+1. adding its kind to :mod:`kat.policies.kinds`,
+2. a compiled ``act(floats, ints, observation) -> action`` function over its arrays,
+3. a branch in :func:`kat.policies.decide.decide` (and in ``needs_view13`` / ``needs_bev`` if it reads
+   those observations), and
+4. a :class:`Policy` (kind, floats, ints) built from the genome; many of them go through one compiled
+   batch as a :class:`PolicyTable`, e.g. a whole generation of genomes times trials.
 """
 
 from kat.policies.baselines import BASELINES, HandCoded, Hold, Random, make_baseline

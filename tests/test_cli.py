@@ -1,0 +1,63 @@
+"""The kat command line and the benchmark entry point."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from kat.cli import main
+from kat.io import read_parquet_metadata
+
+
+def test_kat_sim_summarises_and_writes_parquet(tmp_path, capsys):
+    out = tmp_path / "eps.parquet"
+    assert main(["sim", "--task", "4v3", "--policy", "random", "--episodes", "40", "--seed", "2",
+                 "--workers", "1", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "4v3 random: 40 episodes" in text and "hold time" in text
+    frame = pd.read_parquet(out)
+    assert len(frame) == 40 and frame["hold_cycles"].min() > 0
+    meta = read_parquet_metadata(out)
+    assert meta["task"] == "4v3" and meta["seed"] == 2 and meta["sim"]["turnover_cycles"] == 4
+
+
+def test_kat_sim_reads_simulator_parameters(tmp_path, capsys):
+    params = tmp_path / "p.yaml"
+    params.write_text("sim:\n  max_cycles: 12\n")
+    out = tmp_path / "eps.parquet"
+    assert main(["sim", "--episodes", "30", "--params", str(params), "--out", str(out)]) == 0
+    assert pd.read_parquet(out)["hold_cycles"].max() <= 12
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["sim", "--task", "2v2"], "K >= 3, T >= 2"),
+    (["sim", "--policy", "greedy"], "unknown policy 'greedy'"),
+    (["sim", "--episodes", "0"], "--episodes must be at least 1"),
+    (["sim", "--seed", "-4"], "--seed must be non-negative"),
+])
+def test_kat_sim_refuses_bad_arguments(argv, message):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert message in str(exc.value)
+
+
+def test_kat_sim_refuses_unknown_parameters(tmp_path):
+    params = tmp_path / "p.yaml"
+    params.write_text("turnover: 4\n")
+    with pytest.raises(SystemExit, match="unknown simulator parameter"):
+        main(["sim", "--params", str(params)])
+
+
+def test_bench_runs_and_reports_the_ratio():
+    proc = subprocess.run(
+        [sys.executable, "-m", "kat.bench", "sim", "--tasks", "3v2", "--policies", "hold",
+         "--episodes", "1000", "--reference-episodes", "2", "--repeats", "1"],
+        capture_output=True, text=True, check=True, timeout=600,
+    )
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].split()[:3] == ["task", "policy", "kernel"]
+    fields = lines[1].split()
+    assert fields[:2] == ["3v2", "hold"] and fields[5].endswith("x")
