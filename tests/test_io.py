@@ -30,3 +30,12 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
         raise RuntimeError("killed mid-write")
     assert target.read_text() == "finished artifact"
     assert [p.name for p in tmp_path.iterdir()] == ["done.txt"]
+
+
+def test_artifacts_get_ordinary_file_permissions(tmp_path):
+    import os
+
+    path = write_parquet(pd.DataFrame({"a": [1]}), tmp_path / "p.parquet")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask

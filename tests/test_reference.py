@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from kat.rng import PyRng
 from kat.sim.params import SimParams
 from kat.sim.reference import (
     END_CAP,
@@ -17,7 +18,6 @@ from kat.sim.reference import (
     handcoded_action,
     run_episode,
 )
-from kat.sim.rng import PyRng
 from kat.sim.task import Task
 
 DEFAULT = SimParams()

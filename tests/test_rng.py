@@ -6,8 +6,8 @@ import numba as nb
 import numpy as np
 import pytest
 
+from kat.rng import PyRng, rng_randint, rng_uniform, stream_state, stream_state_into
 from kat.sim.physics import disc_noise
-from kat.sim.rng import PyRng, rng_randint, rng_uniform, stream_state, stream_state_into
 
 
 @nb.njit(cache=True)

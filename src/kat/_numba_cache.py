@@ -2,8 +2,8 @@
 
 Numba invalidates a cached function only when its own file changes, not when a function it inlines
 (from another module) does; a stale kernel would silently run old rules. Keying the cache directory by
-a hash of the whole package source makes any edit recompile everything, while unchanged code loads
-from the cache in well under a second.
+a hash of every module that uses numba makes any edit of compiled code recompile everything, while
+unchanged code loads from the cache in well under a second.
 """
 
 from __future__ import annotations
@@ -16,13 +16,17 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 
-def source_hash(root: Path = PACKAGE_DIR) -> str:
-    """sha256 over the relative paths and contents of every .py file of the package."""
+def source_hash(root: Path = PACKAGE_DIR, compiled_only: bool = False) -> str:
+    """sha256 over the relative paths and contents of the package's .py files (only those that use
+    numba when ``compiled_only``)."""
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
+        data = path.read_bytes()
+        if compiled_only and b"numba" not in data:
+            continue
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(b"\0")
-        digest.update(path.read_bytes())
+        digest.update(data)
         digest.update(b"\0")
     return digest.hexdigest()
 
@@ -33,7 +37,7 @@ def configure_numba_cache() -> None:
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
     base = Path(os.environ.get("KAT_CACHE_DIR") or Path.home() / ".cache" / "kat")
-    cache_dir = str(base / "numba" / source_hash()[:16])
+    cache_dir = str(base / "numba" / source_hash(compiled_only=True)[:16])
     os.environ["NUMBA_CACHE_DIR"] = cache_dir
     if "numba" in sys.modules:
         from numba.core import config

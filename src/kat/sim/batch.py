@@ -11,11 +11,11 @@ import numpy as np
 
 from kat.policies.decide import decide, needs_bev, needs_view13
 from kat.policies.table import Policy, PolicyTable
+from kat.rng import stream_state_into
 from kat.sim.behaviours import prediction_tables
 from kat.sim.episode import begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
 from kat.sim.params import P_BEV, P_HORIZON, SimParams
-from kat.sim.rng import stream_state_into
 from kat.sim.state import (
     C_CYCLE,
     C_DECISIONS,
@@ -37,12 +37,12 @@ F_DISPERSION, F_BALL_CENTRE = range(2)
 
 
 @nb.njit(cache=True, nogil=True)
-def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, first_episode: int,
+def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, episode_ids: np.ndarray,
                  episode_policy: np.ndarray, kinds: np.ndarray, f_off: np.ndarray, floats: np.ndarray,
-                 i_off: np.ndarray, ints: np.ndarray, out_int: np.ndarray, out_float: np.ndarray,
-                 trace: np.ndarray) -> None:
-    """Play episodes ``first_episode .. first_episode + len(episode_policy) - 1`` to their end, episode
-    e controlled by policy ``episode_policy[e]`` of the packed table; write the outputs per episode.
+                 i_off: np.ndarray, ints: np.ndarray, work_size: int, out_int: np.ndarray,
+                 out_float: np.ndarray, trace: np.ndarray) -> None:
+    """Play episodes ``episode_ids`` (each a stream index under ``seed``) to their end, episode e
+    controlled by policy ``episode_policy[e]`` of the packed table; write the outputs per episode.
     When ``trace`` has rows, the first episode's world array is recorded there at the start of every
     cycle and after the last one (``trace[t]``; at most ``trace.shape[0]`` rows)."""
     n = n_keepers + n_takers
@@ -65,6 +65,7 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
     view = np.zeros(13)
     bev = np.zeros(BEV_CELLS)
     cells = np.zeros(n_keepers, dtype=np.int64)
+    work = np.zeros(max(work_size, 1))
     for e in range(episode_policy.shape[0]):
         p = episode_policy[e]
         kind = kinds[p]
@@ -72,7 +73,7 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
         pi = ints[i_off[p]:i_off[p + 1]]
         want_view = needs_view13(kind)
         want_bev = needs_bev(kind)
-        stream_state_into(seed, first_episode + e, rng)
+        stream_state_into(seed, episode_ids[e], rng)
         reset(world, counters, sums, rng, n_keepers, prm)
         tracing = e == 0 and trace.shape[0] > 0
         while counters[C_END] == 0:
@@ -87,7 +88,7 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, firs
                 if want_bev:
                     bev_into(world, n_keepers, n_takers, h, mates, takers, released, bev)
                     keeper_cells_into(world, h, mates, n_keepers - 1, cells)
-                action = decide(kind, pf, pi, full, view, bev, cells, n_keepers, n_takers, rng)
+                action = decide(kind, pf, pi, full, view, bev, cells, n_keepers, n_takers, rng, work)
             finish_cycle(world, counters, n_keepers, prm, rng, tables, icyc, acc, inv, grid, order, action)
         t = counters[C_CYCLE]
         if tracing and t < trace.shape[0]:
@@ -152,12 +153,14 @@ def _as_table(policies) -> PolicyTable:
 
 def evaluate(task: Task | str, policies, n_episodes: int, seed: int, params: SimParams | None = None,
              first_episode: int = 0, episode_policy: np.ndarray | None = None,
-             workers: int = 1) -> EpisodeResults:
+             workers: int = 1, episode_index: np.ndarray | None = None) -> EpisodeResults:
     """Play ``n_episodes`` episodes (indices ``first_episode..``) under ``seed``.
 
     ``policies`` is a baseline name, a :class:`Policy`, a list of them or a :class:`PolicyTable`;
     ``episode_policy`` says which policy plays each episode (default: policy 0, or with several
     policies, ``n_episodes`` must be a multiple of their number and each plays a contiguous block).
+    ``episode_index`` gives each episode's stream index explicitly (default: ``first_episode + e``), e.g.
+    to let every genome of a generation play the same start positions.
     Episode ``i`` depends only on (task, policy, params, seed, i): splitting a batch, or using more
     ``workers`` (threads), gives identical results.
     """
@@ -175,6 +178,11 @@ def evaluate(task: Task | str, policies, n_episodes: int, seed: int, params: Sim
         raise ValueError("episode_policy needs one entry per episode")
     if n_episodes and (episode_policy.min() < 0 or episode_policy.max() >= len(table)):
         raise ValueError("episode_policy refers to a policy outside the table")
+    if episode_index is None:
+        episode_index = np.arange(first_episode, first_episode + n_episodes, dtype=np.int64)
+    episode_index = np.ascontiguousarray(episode_index, dtype=np.int64)
+    if episode_index.shape != (n_episodes,) or (n_episodes and episode_index.min() < 0):
+        raise ValueError("episode_index needs one non-negative entry per episode")
     prm = params.to_array()
     out_int = np.zeros((n_episodes, 4), dtype=np.int64)
     out_float = np.zeros((n_episodes, 2))
@@ -182,8 +190,8 @@ def evaluate(task: Task | str, policies, n_episodes: int, seed: int, params: Sim
     no_trace = np.zeros((0, task.n_players + 1, 6))
 
     def run(lo: int, hi: int) -> None:
-        run_episodes(task.keepers, task.takers, prm, seed, first_episode + lo, episode_policy[lo:hi],
-                     table.kinds, table.f_off, table.floats, table.i_off, table.ints,
+        run_episodes(task.keepers, task.takers, prm, seed, episode_index[lo:hi], episode_policy[lo:hi],
+                     table.kinds, table.f_off, table.floats, table.i_off, table.ints, table.work,
                      out_int[lo:hi], out_float[lo:hi], no_trace)
 
     workers = max(1, min(workers, n_episodes))
@@ -194,7 +202,7 @@ def evaluate(task: Task | str, policies, n_episodes: int, seed: int, params: Sim
         with ThreadPoolExecutor(workers) as pool:
             list(pool.map(run, bounds[:-1], bounds[1:]))
     return EpisodeResults(
-        episode=np.arange(first_episode, first_episode + n_episodes),
+        episode=episode_index.copy(),
         policy=episode_policy,
         hold_cycles=out_int[:, O_HOLD].copy(),
         passes=out_int[:, O_PASSES].copy(),
@@ -220,9 +228,9 @@ def trace_episode(task: Task | str, policy, seed: int, episode_index: int,
     trace = np.zeros((params.max_cycles + 1, task.n_players + 1, 6))
     out_int = np.zeros((1, 4), dtype=np.int64)
     out_float = np.zeros((1, 2))
-    run_episodes(task.keepers, task.takers, params.to_array(), seed, episode_index,
+    run_episodes(task.keepers, task.takers, params.to_array(), seed, np.array([episode_index]),
                  np.zeros(1, dtype=np.int64), table.kinds, table.f_off, table.floats, table.i_off,
-                 table.ints, out_int, out_float, trace)
+                 table.ints, table.work, out_int, out_float, trace)
     t = int(out_int[0, O_HOLD])
     result = EpisodeResults(np.array([episode_index]), np.zeros(1, dtype=np.int64), out_int[:, O_HOLD].copy(),
                             out_int[:, O_PASSES].copy(), out_int[:, O_DECISIONS].copy(),

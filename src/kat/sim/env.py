@@ -6,11 +6,11 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from kat.rng import stream_state_into
 from kat.sim.behaviours import prediction_tables
 from kat.sim.episode import begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
 from kat.sim.params import P_HORIZON, SimParams
-from kat.sim.rng import stream_state_into
 from kat.sim.state import (
     C_CYCLE,
     C_DECISIONS,

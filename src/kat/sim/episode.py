@@ -8,6 +8,7 @@ import math
 import numba as nb
 import numpy as np
 
+from kat.rng import rng_randint, rng_uniform
 from kat.sim.behaviours import (
     get_open,
     grid_inverse_distances,
@@ -23,7 +24,6 @@ from kat.sim.behaviours import (
 from kat.sim.observe import sort_by_distance
 from kat.sim.params import P_CONE, P_COS_TURN, P_HALF, P_HOLD_R, P_KD, P_MAX_CYCLES, P_TURNOVER
 from kat.sim.physics import collide, move_all, turn_to
-from kat.sim.rng import rng_randint, rng_uniform
 from kat.sim.state import (
     BX,
     BY,

@@ -12,6 +12,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from kat.settings import from_mapping
+
 NOISE_SHAPES = ("square", "disc")
 BEV_VALUES = ("thesis", "released")
 
@@ -81,12 +83,7 @@ class SimParams:
     @classmethod
     def from_dict(cls, values: dict | None) -> SimParams:
         """Build from a (validated) config mapping; unknown keys are an error."""
-        values = dict(values or {})
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ValueError(f"unknown simulator parameter(s) {unknown}; known: {sorted(known)}")
-        return cls(**values)
+        return from_mapping(cls, values, "simulator parameter(s)")
 
     def replace(self, **changes) -> SimParams:
         return dataclasses.replace(self, **changes)

@@ -11,6 +11,7 @@ import math
 import numba as nb
 import numpy as np
 
+from kat.rng import rng_uniform
 from kat.sim.params import (
     P_BACCEL,
     P_BDECAY,
@@ -31,7 +32,6 @@ from kat.sim.params import (
     P_PSIZE,
     P_PSPEED,
 )
-from kat.sim.rng import rng_uniform
 from kat.sim.state import BX, BY, VX, VY, X, Y
 
 # Small helpers are inlined into the cycle: calls with array arguments cost reference-count updates.

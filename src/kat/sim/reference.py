@@ -17,8 +17,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from kat.rng import PyRng
 from kat.sim.params import SimParams
-from kat.sim.rng import PyRng
 from kat.sim.task import Task
 
 END_RUNNING = 0

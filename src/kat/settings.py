@@ -1,0 +1,42 @@
+"""Shared handling of settings dataclasses and their config mappings."""
+
+from __future__ import annotations
+
+from dataclasses import fields
+from pathlib import Path
+
+import yaml
+
+
+def from_mapping(cls, values: dict | None, what: str):
+    """``cls(**values)`` for a settings dataclass, refusing unknown keys with a message naming them."""
+    values = dict(values or {})
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ValueError(f"unknown {what} {unknown}; known: {sorted(known)}")
+    return cls(**values)
+
+
+def load_sections(path: str | None, names: tuple[str, ...], command: str) -> list[dict]:
+    """The mappings ``names`` (e.g. ("ne", "sim")) of a YAML config file, {} for each when no file."""
+    if not path:
+        return [{} for _ in names]
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise SystemExit(f"{command}: cannot read {path}: {exc}") from None
+    if not isinstance(data, dict):
+        raise SystemExit(f"{command}: {path} must hold a mapping")
+    return [dict(data.get(name) or {}) for name in names]
+
+
+def parse_overrides(items: list[str], command: str) -> dict:
+    """``--set KEY=VALUE`` arguments as a mapping (values read as YAML scalars)."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise SystemExit(f"{command}: --set needs KEY=VALUE, got {item!r}")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
