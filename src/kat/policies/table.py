@@ -15,6 +15,7 @@ class Policy:
     name: str
     floats: np.ndarray = field(default_factory=lambda: np.zeros(0))
     ints: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    work: int = 0  # float64 work space the policy needs per decision
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,9 @@ class PolicyTable:
         i_off[1:] = np.cumsum([len(p.ints) for p in policies])
         floats = np.concatenate([np.asarray(p.floats, dtype=np.float64) for p in policies])
         ints = np.concatenate([np.asarray(p.ints, dtype=np.int64) for p in policies])
-        return cls(kinds, f_off, floats, i_off, ints)
+        return cls(kinds, f_off, floats, i_off, ints, max(p.work for p in policies))
+
+    work: int = 0
 
     def __len__(self) -> int:
         return len(self.kinds)
