@@ -1,0 +1,65 @@
+"""``kat evolve``: one evolutionary run from the command line."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from kat.settings import load_sections, parse_overrides
+
+
+def add_evolve_parser(sub) -> None:
+    p = sub.add_parser("evolve", help="one neuro-evolution run (NEAT or HyperNEAT, one search variant)")
+    p.add_argument("--method", required=True, help="neat or hyperneat")
+    p.add_argument("--variant", required=True, help="os, ns, ons, gns or ogn")
+    p.add_argument("--task", default="3v2", help="KvT, e.g. 3v2")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--generations",
+        type=int,
+        help="default: ne.source_generations (ne.target_generations with --initial)",
+    )
+    p.add_argument("--initial", help="population.pkl of a source run: transfer it (the whole population)")
+    p.add_argument("--config", help="YAML with 'ne:' and 'sim:' mappings (kat's config file works)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override an ne setting, e.g. --set pop_size=50 (repeatable)",
+    )
+    p.add_argument("--out", required=True, help="directory for the run's artifacts")
+    p.add_argument("--quiet", action="store_true", help="no per-generation progress")
+    p.set_defaults(func=cmd_evolve)
+
+
+def cmd_evolve(args: argparse.Namespace) -> int:
+    import sys
+
+    from kat.ne.run import RunSpec, evolve, load_population, write_run
+    from kat.ne.settings import NESettings
+    from kat.sim.params import SimParams
+
+    ne, sim = load_sections(args.config, ("ne", "sim"), "kat evolve")
+    ne.update(parse_overrides(args.set, "kat evolve"))
+    try:
+        settings = NESettings.from_dict(ne)
+        params = SimParams.from_dict(sim)
+        initial = load_population(args.initial) if args.initial else None
+        generations = args.generations or (
+            settings.target_generations if initial else settings.source_generations
+        )
+        spec = RunSpec(args.method, args.variant, args.task, args.seed, generations, settings, params)
+    except (OSError, TypeError, ValueError) as exc:
+        raise SystemExit(f"kat evolve: {exc}") from None
+    result = evolve(spec, initial, progress=None if args.quiet else sys.stderr)
+    paths = write_run(result, args.out)
+    last = result.generations.iloc[-1]
+    print(
+        f"{spec.method}/{spec.variant} {spec.task} seed {spec.seed}: {generations} generations, final max "
+        f"{last['max_objective_s']:.2f} s (performance {last['max_performance']:.3f}); "
+        f"artifacts in {Path(args.out)}"
+    )
+    for path in paths.values():
+        print(f"  {path}")
+    return 0

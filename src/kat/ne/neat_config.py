@@ -1,0 +1,154 @@
+"""neat-python configuration generated from validated kat settings.
+
+neat-python reads its configuration from a file and silently ignores unknown keys, so the file is
+written here from :class:`~kat.ne.settings.NESettings` rather than edited by hand. The reproduction
+class caps species sizes (Table 4.4: at most 30 genomes per species).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import neat
+from neat.reproduction import DefaultReproduction
+
+from kat.ne.settings import NESettings
+from kat.policies.activations import register_thesis_activations
+
+
+class CappedReproduction(DefaultReproduction):
+    """DefaultReproduction whose species never spawn more than ``max_species_size`` offspring (when the
+    other species can absorb the excess); set ``max_species_size`` on the class config."""
+
+    max_species_size: int | None = None
+
+    def _adjust_spawn_exact(self, spawn_amounts, pop_size, min_species_size):
+        spawn = super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
+        cap = self.max_species_size
+        if cap is None or cap * len(spawn) < pop_size:
+            return spawn
+        spawn = list(spawn)
+        excess = sum(max(0, s - cap) for s in spawn)
+        spawn = [min(s, cap) for s in spawn]
+        while excess > 0:  # hand the excess to the smallest species below the cap, one at a time
+            k = min((s, i) for i, s in enumerate(spawn) if s < cap)[1]
+            spawn[k] += 1
+            excess -= 1
+        return spawn
+
+
+def genome_section(
+    settings: NESettings,
+    n_inputs: int,
+    n_outputs: int,
+    activation: str,
+    activation_options: list[str] | None = None,
+) -> dict:
+    """The [DefaultGenome] keys: every key neat-python 2.0.0 reads, from the settings."""
+    options = activation_options or [activation]
+    return {
+        "num_inputs": n_inputs,
+        "num_outputs": n_outputs,
+        "num_hidden": 0,
+        "feed_forward": True,
+        "initial_connection": "full_direct",
+        "compatibility_disjoint_coefficient": settings.compatibility_disjoint_coefficient,
+        "compatibility_weight_coefficient": settings.compatibility_weight_coefficient,
+        "conn_add_prob": settings.conn_add_prob,
+        "conn_delete_prob": 0.0,
+        "node_add_prob": settings.node_add_prob,
+        "node_delete_prob": 0.0,
+        "single_structural_mutation": False,
+        "structural_mutation_surer": "default",
+        "activation_default": activation,
+        "activation_options": " ".join(options),
+        "activation_mutate_rate": 0.0 if len(options) == 1 else 0.1,
+        "aggregation_default": "sum",
+        "aggregation_options": "sum",
+        "aggregation_mutate_rate": 0.0,
+        "bias_init_mean": 0.0,
+        "bias_init_stdev": 1.0,
+        "bias_init_type": "gaussian",
+        "bias_max_value": settings.weight_max,
+        "bias_min_value": settings.weight_min,
+        "bias_mutate_power": settings.weight_mutate_power,
+        "bias_mutate_rate": settings.bias_mutate_rate,
+        "bias_replace_rate": settings.weight_replace_rate,
+        "response_init_mean": 1.0,
+        "response_init_stdev": 0.0,
+        "response_init_type": "gaussian",
+        "response_max_value": 1.0,
+        "response_min_value": 1.0,
+        "response_mutate_power": 0.0,
+        "response_mutate_rate": 0.0,
+        "response_replace_rate": 0.0,
+        "weight_init_mean": 0.0,
+        "weight_init_stdev": 1.0,
+        "weight_init_type": "gaussian",
+        "weight_max_value": settings.weight_max,
+        "weight_min_value": settings.weight_min,
+        "weight_mutate_power": settings.weight_mutate_power,
+        "weight_mutate_rate": settings.weight_mutate_rate,
+        "weight_replace_rate": settings.weight_replace_rate,
+        "enabled_default": True,
+        "enabled_mutate_rate": 0.01,
+        "enabled_rate_to_true_add": 0.0,
+        "enabled_rate_to_false_add": 0.0,
+    }
+
+
+def config_sections(settings: NESettings, genome: dict) -> dict[str, dict]:
+    """All sections of a neat-python config file."""
+    return {
+        "NEAT": {
+            "fitness_criterion": "max",
+            "fitness_threshold": 1e12,
+            "pop_size": settings.pop_size,
+            "reset_on_extinction": True,
+            "no_fitness_termination": True,
+        },
+        "DefaultGenome": genome,
+        "DefaultSpeciesSet": {"compatibility_threshold": settings.compatibility_threshold},
+        "DefaultStagnation": {
+            "species_fitness_func": "max",
+            "max_stagnation": settings.max_stagnation,
+            "species_elitism": 2,
+        },
+        "CappedReproduction": {
+            "elitism": settings.elitism,
+            "survival_threshold": settings.survival_threshold,
+            "min_species_size": 2,
+        },
+    }
+
+
+def _format(value) -> str:
+    if isinstance(value, bool):
+        return "True" if value else "False"
+    return str(value)
+
+
+def write_config_file(sections: dict[str, dict], path: Path) -> Path:
+    lines = []
+    for name, keys in sections.items():
+        lines.append(f"[{name}]")
+        lines.extend(f"{key} = {_format(value)}" for key, value in keys.items())
+        lines.append("")
+    path.write_text("\n".join(lines))
+    return path
+
+
+def make_config(settings: NESettings, genome: dict) -> neat.Config:
+    """A neat-python Config for the given [DefaultGenome] section, with the thesis's CPPN functions
+    registered and species sizes capped."""
+    sections = config_sections(settings, genome)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = write_config_file(sections, Path(tmp) / "neat.ini")
+        config = neat.Config(
+            neat.DefaultGenome, CappedReproduction, neat.DefaultSpeciesSet, neat.DefaultStagnation, str(path)
+        )
+    register_thesis_activations(config.genome_config)
+    CappedReproduction.max_species_size = settings.max_species_size
+    config.kat_sections = sections
+    return config

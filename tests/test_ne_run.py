@@ -1,0 +1,158 @@
+"""Evolutionary runs: every method x variant, artifacts, determinism, transfer, species control."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from kat.ne.neat_config import CappedReproduction
+from kat.ne.run import RunSpec, evolve, load_population, write_run
+from kat.ne.settings import NESettings
+from kat.ne.species_control import SpeciesControl
+
+SMALL = NESettings(pop_size=16, trials=3, max_species=4, max_species_size=8)
+
+
+@pytest.mark.parametrize("method", ["neat", "hyperneat"])
+@pytest.mark.parametrize("variant", ["os", "ns", "ons", "gns", "ogn"])
+def test_short_run_of_every_method_and_variant(method, variant, tmp_path):
+    result = evolve(RunSpec(method, variant, "3v2", 5, 2, SMALL), progress=None)
+    gens = result.generations
+    assert list(gens["generation"]) == [0, 1]
+    assert (gens["max_objective_s"] >= gens["mean_objective_s"]).all()
+    assert gens["max_performance"].iloc[0] == pytest.approx(gens["max_objective_s"].iloc[0] / 18)
+    if variant == "os":
+        assert gens["mean_novelty"].isna().all() and (gens["archive_size"] == 0).all()
+    else:
+        assert (gens["mean_novelty"] >= 0).all()
+    assert len(result.final) == 16 and result.final["complexity"].min() > 0
+    assert result.champion["objective_s"] >= gens["max_objective_s"].max() - 1e-12
+    paths = write_run(result, tmp_path)
+    assert len(pd.read_parquet(paths["population.parquet"])) == 16
+    assert load_population(paths["population.pkl"]).genomes.keys() == set(result.final["genome"])
+
+
+def test_same_spec_gives_byte_identical_artifacts(tmp_path):
+    spec = RunSpec("neat", "ons", "4v3", 9, 3, SMALL)
+    a = write_run(evolve(spec, progress=None), tmp_path / "a")
+    b = write_run(evolve(spec, progress=None), tmp_path / "b")
+    for name in ("generations.parquet", "population.parquet", "champion.json", "population.pkl"):
+        assert a[name].read_bytes() == b[name].read_bytes(), name
+    c = write_run(evolve(RunSpec("neat", "ons", "4v3", 10, 3, SMALL), progress=None), tmp_path / "c")
+    assert a["generations.parquet"].read_bytes() != c["generations.parquet"].read_bytes()
+
+
+@pytest.mark.parametrize("method", ["neat", "hyperneat"])
+def test_transfer_keeps_every_genome_and_evolves_without_collisions(method, tmp_path):
+    source = evolve(RunSpec(method, "os", "3v2", 2, 3, SMALL), progress=None)
+    saved = load_population(write_run(source, tmp_path)["population.pkl"])
+    first = evolve(RunSpec(method, "os", "5v4", 2, 1, SMALL), initial=saved, progress=None)
+    # generation 0 of the target run is the source's final population, gene for gene
+    assert set(first.population.genomes) == set(saved.genomes)
+    for key, genome in first.population.genomes.items():
+        assert genome.connections.keys() == saved.genomes[key].connections.keys()
+        for ckey, gene in genome.connections.items():
+            assert gene.weight == saved.genomes[key].connections[ckey].weight
+    later = evolve(RunSpec(method, "os", "5v4", 2, 4, SMALL.replace(conn_add_prob=0.8, node_add_prob=0.5)),
+                   initial=saved, progress=None)
+    innovations = {}
+    for genome in later.population.genomes.values():
+        for ckey, gene in genome.connections.items():
+            assert innovations.setdefault(gene.innovation, ckey) == ckey, "innovation number reused"
+    new = [i for i, k in innovations.items() if i > saved.max_innovation]
+    assert new, "evolution after transfer added no connection"
+    source_nodes = {k for g in saved.genomes.values() for k in g.nodes}
+    later_nodes = {k for g in later.population.genomes.values() for k in g.nodes}
+    assert all(k > saved.max_node for k in later_nodes - source_nodes)
+
+
+def test_transfer_refuses_a_population_of_another_method(tmp_path):
+    source = evolve(RunSpec("neat", "os", "3v2", 1, 1, SMALL), progress=None)
+    with pytest.raises(ValueError, match="cannot start a hyperneat run from a neat population"):
+        evolve(RunSpec("hyperneat", "os", "4v3", 1, 1, SMALL), initial=source.population, progress=None)
+
+
+def test_full_input_neat_runs_from_scratch():
+    settings = SMALL.replace(neat_inputs="full")
+    result = evolve(RunSpec("neat", "os", "6v5", 1, 1, settings), progress=None)
+    assert result.champion["inputs"] == list(range(-1, -32, -1))
+    assert result.champion["outputs"] == list(range(6))
+
+
+class _Config:
+    class species_set_config:  # noqa: N801 - mimics neat-python's attribute names
+        compatibility_threshold = 3.0
+
+    class genome_config:  # noqa: N801
+        conn_add_prob, node_add_prob, conn_delete_prob, node_delete_prob = 0.1, 0.05, 0.0, 0.0
+
+
+def test_species_control_moves_the_threshold_and_prunes():
+    settings = NESettings(max_species=10, threshold_step=0.5, threshold_min=1.0, prune_after=2,
+                          prune_generations=2)
+    control = SpeciesControl(settings, _Config)
+    control.update(14, 1.0)
+    assert control.threshold == 3.5
+    control.update(4, 1.0)
+    control.update(4, 1.0)
+    assert control.threshold == 2.5
+    assert control.pruning  # two generations without a better objective
+    assert _Config.genome_config.conn_add_prob == 0.0 and _Config.genome_config.conn_delete_prob > 0
+    for _ in range(5):
+        control.update(3, 1.0)
+    assert control.threshold == 1.0  # floor
+    control.update(10, 2.0)
+    assert control.threshold == 1.0
+    assert not control.pruning and _Config.genome_config.conn_add_prob == 0.1
+
+
+def test_species_size_cap():
+    reproduction = CappedReproduction.__new__(CappedReproduction)
+    CappedReproduction.max_species_size = 30
+    spawn = reproduction._adjust_spawn_exact([100, 30, 20], 150, 2)
+    assert sum(spawn) == 150 and max(spawn) <= 30 or len(spawn) * 30 < 150
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"pop_size": 0}, "pop_size"), ({"rho": 1.5}, "rho"), ({"weight_min": 5.0}, "weight_min"),
+    ({"max_species": 2, "max_species_size": 10}, "cannot"), ({"neat_inputs": "all"}, "neat_inputs"),
+])
+def test_bad_settings_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        NESettings(**kwargs)
+
+
+def test_unknown_method_variant_and_settings():
+    with pytest.raises(ValueError, match="unknown method 'sarsa'"):
+        RunSpec("sarsa", "os", "3v2", 0, 1)
+    with pytest.raises(ValueError, match="unknown variant 'xs'"):
+        RunSpec("neat", "xs", "3v2", 0, 1)
+    with pytest.raises(ValueError, match="unknown ne setting"):
+        NESettings.from_dict({"population": 10})
+
+
+def test_full_input_transfer_maps_inputs_and_outputs(tmp_path):
+    from kat.ne.transfer import input_mapping
+    from kat.sim import Task
+
+    settings = SMALL.replace(neat_inputs="full", node_add_prob=0.6)
+    source = evolve(RunSpec("neat", "os", "3v2", 4, 3, settings), progress=None).population
+    target = evolve(RunSpec("neat", "os", "4v3", 4, 1, settings), initial=source, progress=None).population
+    mapping = input_mapping(Task(3, 2), Task(4, 3))
+    assert mapping[-1] == -1 and mapping[-4] == -5  # dist(T1, C) moves behind the new keeper's dist(K4, C)
+    new_inputs = set(range(-1, -20, -1)) - set(mapping.values())
+    assert len(new_inputs) == 6  # Table 4.3 / §4.2: six new inputs for 4v3
+    shift = 1  # one new output (pass to the third teammate): hidden ids move up by one
+    for key, genome in target.genomes.items():
+        before = source.genomes[key]
+        assert set(range(4)) <= set(genome.nodes)
+        for (a, b), gene in before.connections.items():
+            mapped = (mapping[a] if a < 0 else (a if a < 3 else a + shift), b if b < 3 else b + shift)
+            assert genome.connections[mapped].weight == gene.weight
+        for a in new_inputs:
+            assert all((a, out) in genome.connections for out in range(4))
+        assert all((a, 3) in genome.connections for a in mapping.values())
+    later = evolve(RunSpec("neat", "os", "4v3", 4, 3, settings), initial=source, progress=None)
+    assert later.generations["max_objective_s"].iloc[-1] > 0
+    with pytest.raises(ValueError, match="smaller task"):
+        evolve(RunSpec("neat", "os", "3v2", 4, 1, settings), initial=target, progress=None)
