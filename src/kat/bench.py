@@ -86,6 +86,17 @@ def main(argv: list[str] | None = None) -> int:
     sim.add_argument("--repeats", type=int, default=3, help="kernel timings per cell; the best is shown")
     sim.add_argument("--seed", type=int, default=0)
     sim.add_argument("--threads", action="store_true", help="also measure multi-threaded throughput")
+    ctl = sub.add_parser("controllers", help="compiled NEAT/HyperNEAT controllers and whole generations")
+    ctl.add_argument("--tasks", nargs="+", default=["3v2", "6v5"], type=lambda s: Task.parse(s).name)
+    ctl.add_argument("--pop-size", type=int, default=150)
+    ctl.add_argument("--trials", type=int, default=30)
+    ctl.add_argument("--seed", type=int, default=0)
+    td = sub.add_parser("td", help="TD learning speed: learning episodes per second per task")
+    td.add_argument("--tasks", nargs="+", default=list(THESIS_TASKS), type=lambda s: Task.parse(s).name)
+    td.add_argument("--algorithm", default="sarsa", choices=("sarsa", "q"))
+    td.add_argument("--episodes", type=int, default=3000, help="learning episodes per measurement")
+    td.add_argument("--repeats", type=int, default=3, help="timings per task; the best is shown")
+    td.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     if args.what == "sim":
         if args.episodes < 1 or args.reference_episodes < 1 or args.repeats < 1:
@@ -93,6 +104,16 @@ def main(argv: list[str] | None = None) -> int:
         bench_sim(args.tasks, args.policies, args.episodes, args.reference_episodes, args.repeats, args.seed)
         if args.threads:
             bench_threads("3v2", args.episodes, args.seed)
+    elif args.what == "controllers":
+        from kat.ne.bench import bench_controllers
+
+        bench_controllers(args.tasks, args.pop_size, args.trials, args.seed)
+    elif args.what == "td":
+        from kat.td.bench import bench_td
+
+        if args.episodes < 1 or args.repeats < 1:
+            parser.error("--episodes and --repeats must be positive")
+        bench_td(args.tasks, args.episodes, args.repeats, args.seed, args.algorithm)
     return 0
 
 

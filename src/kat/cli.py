@@ -88,6 +88,14 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", help="write the episodes to this Parquet file")
     sim.set_defaults(func=cmd_sim)
 
+    from kat.ne.cli import add_evolve_parser
+
+    add_evolve_parser(sub)
+
+    from kat.td.cli import add_td_parser
+
+    add_td_parser(sub)
+
     bench = sub.add_parser("bench", help="benchmarks (same as python -m kat.bench)", add_help=False)
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     bench.set_defaults(func=cmd_bench)

@@ -1,0 +1,192 @@
+"""One TD run: (task, algorithm and parameters, seed, episodes[, transferred weights]) -> artifacts.
+
+A run learns in blocks of ``config.block`` (150) episodes and logs each block's mean hold time (§5.3).
+Its artifacts, all pure functions of the spec (reruns are byte-identical):
+
+* ``log.parquet``: one row per block (hold time in seconds and normalised by ``norm_seconds``, passes,
+  decisions, end reasons), the spec in the schema metadata (key ``kat``);
+* ``weights.npy``: the final weights, (n_actions, n_features) float64, the checkpoint a target run
+  transfers from (§5.4);
+* ``run.json``: the spec (task, seed, TD and simulator parameters, tile coding, transfer source).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+import pandas as pd
+
+import kat
+from kat.io import atomic_path, write_parquet
+from kat.sim.params import SimParams
+from kat.sim.state import END_CAP, END_OUT_OF_BOUNDS, END_TURNOVER
+from kat.sim.task import Task
+from kat.td.config import TDConfig, default_episodes
+from kat.td.learn import Learner
+from kat.td.tiles import TileCoding
+from kat.td.transfer import MAPPINGS, transfer_weights
+
+LOG_FILE, WEIGHTS_FILE, RUN_FILE = "log.parquet", "weights.npy", "run.json"
+
+
+@dataclass(frozen=True)
+class SavedRun:
+    """A finished run read back from its directory (the source of a transfer)."""
+
+    task: Task
+    config: TDConfig
+    coding: TileCoding
+    weights: np.ndarray
+    meta: dict
+    path: Path
+
+
+@dataclass(frozen=True)
+class Transfer:
+    """Where a target run's initial weights come from: a source run and the Algorithm 5 mapping."""
+
+    source: SavedRun
+    mapping: str = "related"
+
+    def __post_init__(self) -> None:
+        if self.mapping not in MAPPINGS:
+            raise ValueError(f"mapping must be one of {MAPPINGS}, got {self.mapping!r}")
+
+    def describe(self) -> dict:
+        m = self.source.meta
+        return {"mapping": self.mapping, "source": str(self.source.path), "source_task": m["task"],
+                "source_algorithm": m["td"]["algorithm"], "source_seed": m["seed"],
+                "source_episodes": m["episodes"], "source_weights_sha256": m["weights_sha256"]}
+
+
+@dataclass(frozen=True)
+class TDRunSpec:
+    """What one run is: a pure function of these values (``episodes`` None: 4500 in 3v2, else 15000)."""
+
+    task: str
+    seed: int
+    config: TDConfig = field(default_factory=TDConfig)
+    episodes: int | None = None
+    params: SimParams = field(default_factory=SimParams)
+    transfer: Transfer | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "task", Task.parse(self.task).name)
+        if self.episodes is None:
+            object.__setattr__(self, "episodes", default_episodes(self.task))
+        if self.seed < 0:
+            raise ValueError(f"seed must be non-negative, got {self.seed}")
+        if self.episodes < 1:
+            raise ValueError(f"episodes must be at least 1, got {self.episodes}")
+
+    def describe(self) -> dict:
+        return {"kind": "td", "task": self.task, "seed": self.seed, "episodes": self.episodes,
+                "td": self.config.to_dict(), "sim": self.params.to_dict(),
+                "transfer": self.transfer.describe() if self.transfer else None,
+                "kat_version": kat.__version__}
+
+
+@dataclass(frozen=True)
+class TDResult:
+    spec: TDRunSpec
+    log: pd.DataFrame
+    weights: np.ndarray
+    coding: TileCoding
+
+
+def initial_weights(spec: TDRunSpec) -> np.ndarray:
+    """Zeros (Algorithms 3-4, line 2), or the source run's weights mapped onto the task (Algorithm 5)."""
+    coding = spec.config.coding(spec.task)
+    if spec.transfer is None:
+        return coding.new_weights()
+    src = spec.transfer.source
+    return transfer_weights(src.coding, src.weights, coding, spec.transfer.mapping)
+
+
+def _block_row(spec: TDRunSpec, block: int, outcomes) -> dict:
+    hold = outcomes.hold_seconds
+    ends = outcomes.end_reason
+    return {
+        "task": spec.task, "algorithm": spec.config.algorithm,
+        "transfer": spec.transfer.mapping if spec.transfer else "none", "seed": spec.seed,
+        "block": block, "first_episode": int(outcomes.episode[0]), "episodes": len(hold),
+        "hold_seconds": float(hold.mean()),
+        "hold_seconds_sd": float(hold.std(ddof=1)) if len(hold) > 1 else 0.0,
+        "performance": float(hold.mean() / spec.config.norm_seconds),
+        "passes": float(outcomes.passes.mean()), "decisions": float(outcomes.decisions.mean()),
+        "turnovers": int((ends == END_TURNOVER).sum()),
+        "out_of_bounds": int((ends == END_OUT_OF_BOUNDS).sum()),
+        "capped": int((ends == END_CAP).sum()),
+    }
+
+
+def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr) -> TDResult:
+    """Learn ``spec.episodes`` episodes block by block; progress lines (one per block) go to ``progress``."""
+    learner = Learner(spec.task, spec.config, initial_weights(spec), spec.params)
+    rows = []
+    block = spec.config.block
+    n_blocks = -(-spec.episodes // block)
+    started = time.perf_counter()
+    for b in range(n_blocks):
+        first = b * block
+        outcomes = learner.learn(spec.seed, first, min(block, spec.episodes - first))
+        rows.append(_block_row(spec, b, outcomes))
+        if progress is not None:
+            done = first + len(outcomes.episode)
+            rate = done / max(time.perf_counter() - started, 1e-9)
+            row = rows[-1]
+            print(f"td {spec.config.algorithm} {spec.task} seed {spec.seed}: block {b + 1}/{n_blocks}, "
+                  f"episodes {done}/{spec.episodes}, hold {row['hold_seconds']:.2f} s "
+                  f"(performance {row['performance']:.3f}), {rate:,.0f} episodes/s",
+                  file=progress, flush=True)
+    return TDResult(spec, pd.DataFrame(rows), learner.weights, learner.coding)
+
+
+def write_run(result: TDResult, out_dir: str | Path) -> dict[str, Path]:
+    """Write the run's artifacts atomically (the log last: its presence marks a finished run)."""
+    out = Path(out_dir)
+    paths = {name: out / name for name in (WEIGHTS_FILE, RUN_FILE, LOG_FILE)}
+    with atomic_path(paths[WEIGHTS_FILE]) as tmp, open(tmp, "wb") as fh:
+        np.save(fh, result.weights, allow_pickle=False)
+    meta = result.spec.describe() | {
+        "coding": result.coding.spec(),
+        "weights_sha256": hashlib.sha256(paths[WEIGHTS_FILE].read_bytes()).hexdigest(),
+    }
+    with atomic_path(paths[RUN_FILE]) as tmp:
+        tmp.write_text(json.dumps(meta, indent=1, sort_keys=True) + "\n")
+    write_parquet(result.log, paths[LOG_FILE], meta)
+    return paths
+
+
+def load_run(path: str | Path) -> SavedRun:
+    """Read a finished run's spec and final weights (e.g. to transfer them)."""
+    path = Path(path)
+    try:
+        meta = json.loads((path / RUN_FILE).read_text())
+        weights = np.load(path / WEIGHTS_FILE, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{path} is not a finished TD run: {exc}") from None
+    if not (path / LOG_FILE).exists():
+        raise ValueError(f"{path} is not a finished TD run: no {LOG_FILE}")
+    task = Task.parse(meta["task"])
+    config = TDConfig.from_dict(meta["td"])
+    coding = config.coding(task)
+    if coding.spec() != meta["coding"]:
+        raise ValueError(f"{path}: the recorded tile coding differs from the one its parameters give")
+    if weights.shape != (task.n_actions, coding.n_features):
+        raise ValueError(f"{path}: weights of shape {weights.shape} do not fit {task.name}")
+    return SavedRun(task, config, coding, weights, meta, path)
+
+
+def run_td(spec: TDRunSpec, out_dir: str | Path, progress: TextIO | None = sys.stderr) -> TDResult:
+    """Learn and write the artifacts: ``learn_run`` then ``write_run``."""
+    result = learn_run(spec, progress)
+    write_run(result, out_dir)
+    return result
