@@ -10,8 +10,12 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/baselines.smk"
+include: "workflow/rules/ne.smk"
+include: "workflow/rules/td.smk"
+include: "workflow/rules/aggregate.smk"
 
 
 rule all:
     input:
         baseline_outputs(),
+        rules.aggregate.output,

@@ -1,7 +1,29 @@
-# kat default configuration: the reduced-scale study run by `snakemake --cores 2 all`.
-# Every key is documented in workflow/schemas/config.schema.yaml.
+# kat default configuration: a reduced-scale study of every cell, run by `snakemake --cores 2 all`.
+# The thesis's full scale is config/thesis.yaml. Keys: workflow/schemas/config.schema.yaml.
 
 tasks: [3v2, 4v3, 5v3, 5v4, 6v4, 6v5]
+
+study:
+  source_task: 3v2
+  target_tasks: [4v3, 5v3, 5v4, 6v4, 6v5]
+  seeds: 5                       # runs per cell (seeds 0..4)
+  ne_methods: [neat, hyperneat]
+  ne_variants: [os, ns, ons, gns, ogn]
+  td_algorithms: [sarsa, q]
+
+# kat.ne.settings.NESettings; omitted keys take the thesis's values (Table 4.4)
+ne:
+  pop_size: 16
+  trials: 5
+  source_generations: 4
+  target_generations: 8
+  max_species: 4                 # with 16 genomes; the thesis caps 150 at 10 species of at most 30
+  max_species_size: 8
+
+# kat.td.config.TDConfig (Table 5.4) plus the run lengths
+td:
+  source_episodes: 450
+  target_episodes: 1200
 
 # Simulator parameters (kat.sim.SimParams); anything left out takes its default (docs/simulator.md).
 sim:

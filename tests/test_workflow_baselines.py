@@ -29,9 +29,11 @@ def _config(tmp_path: Path, text: str) -> Path:
 
 TINY = """\
 tasks: [3v2, 6v5]
+study: {target_tasks: [4v3], seeds: 1}
 sim: {max_cycles: 200}
 baselines: {policies: [hold, handcoded], episodes: 30, seed: 1}
 """
+BASELINE_TARGETS = ["results/baselines/task~3v2.parquet", "results/baselines/task~6v5.parquet"]
 
 
 def test_workflow_runs_the_baselines(tmp_path):
@@ -39,13 +41,13 @@ def test_workflow_runs_the_baselines(tmp_path):
     work.mkdir()
     shutil.copytree(ROOT / "config", work / "config")
     config = _config(tmp_path, TINY)
-    proc = _snakemake(work, config, "all")
+    proc = _snakemake(work, config, *BASELINE_TARGETS)
     assert proc.returncode == 0, proc.stderr[-3000:]
     for task in ("3v2", "6v5"):
         frame = pd.read_parquet(work / f"results/baselines/task~{task}.parquet")
         assert len(frame) == 60 and set(frame["policy"]) == {"hold", "handcoded"}
         assert (work / f"results/logs/baselines/task~{task}.log").read_text().count("mean hold") == 2
-    again = _snakemake(work, config, "all", "-n")
+    again = _snakemake(work, config, *BASELINE_TARGETS, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
 
 

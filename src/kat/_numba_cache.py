@@ -10,19 +10,21 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import sys
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
+_USES_NUMBA = re.compile(rb"^\s*(import numba|from numba)", re.MULTILINE)
 
 
 def source_hash(root: Path = PACKAGE_DIR, compiled_only: bool = False) -> str:
-    """sha256 over the relative paths and contents of the package's .py files (only those that use
+    """sha256 over the relative paths and contents of the package's .py files (only those that import
     numba when ``compiled_only``)."""
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         data = path.read_bytes()
-        if compiled_only and b"numba" not in data:
+        if compiled_only and not _USES_NUMBA.search(data):
             continue
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(b"\0")

@@ -72,6 +72,36 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return bench_main(args.rest)
 
 
+def cmd_cells(args: argparse.Namespace) -> int:
+    """List the cells (runs) of a study configuration, one path per line, with counts."""
+    from kat.study import Study, cell_paths
+
+    try:
+        config = yaml.safe_load(Path(args.config).read_text()) or {}
+        study = Study.from_config(config)
+    except (OSError, yaml.YAMLError, TypeError, ValueError) as exc:
+        raise SystemExit(f"kat cells: {exc}") from None
+    rows = [r for r in cell_paths(study, args.results) if args.kind in ("all", r[0])]
+    for kind, cell, directory in rows:
+        coordinates = " ".join(f"{k}={v}" for k, v in cell.items())
+        print(f"{kind} {coordinates}" if args.coordinates else directory)
+    counts = {}
+    for kind, cell, _ in rows:
+        counts[(kind, cell["transfer"])] = counts.get((kind, cell["transfer"]), 0) + 1
+    print(f"# {len(rows)} cells: " + ", ".join(f"{k} {t} {n}" for (k, t), n in sorted(counts.items())),
+          file=sys.stderr)
+    return 0
+
+
+def add_cells_parser(sub) -> None:
+    cells = sub.add_parser("cells", help="list the cells (one run each) of a study configuration")
+    cells.add_argument("--config", default="config/config.yaml")
+    cells.add_argument("--results", default="results", help="results directory the paths start with")
+    cells.add_argument("--kind", choices=("all", "ne", "td"), default="all")
+    cells.add_argument("--coordinates", action="store_true", help="print coordinates instead of paths")
+    cells.set_defaults(func=cmd_cells)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="kat", description="keepaway transfer: the study's command line")
     parser.add_argument("--version", action="version", version=f"kat {kat.__version__}")
@@ -89,8 +119,11 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(func=cmd_sim)
 
     from kat.ne.cli import add_evolve_parser
+    from kat.provenance import add_provenance_parser
 
     add_evolve_parser(sub)
+    add_provenance_parser(sub)
+    add_cells_parser(sub)
 
     from kat.td.cli import add_td_parser
 

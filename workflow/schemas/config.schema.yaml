@@ -9,6 +9,39 @@ properties:
     minItems: 1
     uniqueItems: true
     items: {type: string, pattern: "^[0-9]+v[0-9]+$"}
+  study:
+    description: which cells the study runs
+    type: object
+    additionalProperties: false
+    properties:
+      source_task: {type: string, pattern: "^[0-9]+v[0-9]+$", description: the source task (3v2 in the thesis)}
+      target_tasks:
+        description: target tasks; each at least as large as the source
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[0-9]+v[0-9]+$"}
+      seeds:
+        description: runs per cell, as a count (seeds 0..n-1) or a list of distinct seeds
+        oneOf:
+          - {type: integer, minimum: 1}
+          - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+      ne_methods: {type: array, uniqueItems: true, items: {enum: [neat, hyperneat]}}
+      ne_variants: {type: array, uniqueItems: true, items: {enum: [os, ns, ons, gns, ogn]}}
+      td_algorithms: {type: array, uniqueItems: true, items: {enum: [sarsa, q]}}
+  ne:
+    description: >-
+      neuro-evolution settings, the fields of kat.ne.settings.NESettings (Table 4.4 defaults; every key,
+      its meaning and its source are listed in docs/fidelity.md); unknown keys and out-of-range values are
+      refused before any job starts
+    type: object
+  td:
+    description: >-
+      TD settings, the fields of kat.td.config.TDConfig (Table 5.4 defaults) plus source_episodes and
+      target_episodes; unknown keys and out-of-range values are refused before any job starts
+    type: object
+    properties:
+      source_episodes: {type: integer, minimum: 1, description: learning episodes in the source task}
+      target_episodes: {type: integer, minimum: 1, description: learning episodes in a target task}
   sim:
     description: simulator parameters (kat.sim.SimParams); omitted keys take their defaults
     type: object
@@ -59,4 +92,4 @@ properties:
         items: {enum: [hold, random, handcoded]}
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
-required: [tasks, sim, baselines]
+required: [tasks, sim, baselines, study]

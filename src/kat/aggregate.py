@@ -1,0 +1,76 @@
+"""Aggregation of every run's artifacts into a few Parquet datasets (results/aggregate/)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from kat.io import write_parquet
+from kat.study import Study, cell_paths
+
+DATASETS = ("ne_progress.parquet", "ne_final.parquet", "td_progress.parquet", "runs.parquet")
+
+
+def _with_cell(frame: pd.DataFrame, kind: str, cell: dict) -> pd.DataFrame:
+    """``frame`` with the cell's coordinates (seed as an integer) as leading columns; the cell's values
+    replace any same-named columns the run recorded itself."""
+    frame = frame.drop(columns=[k for k in (*cell, "kind") if k in frame.columns])
+    for key, value in reversed(list(cell.items())):
+        frame.insert(0, key, int(value) if key == "seed" else value)
+    frame.insert(0, "kind", kind)
+    return frame
+
+
+def aggregate(study: Study, results: str | Path, out_dir: str | Path, meta: dict | None = None) -> dict:
+    """Read every run of ``study`` under ``results`` and write the four datasets; returns their paths."""
+    progress, final, td, runs = [], [], [], []
+    for kind, cell, directory in cell_paths(study, results):
+        if kind == "ne":
+            gens = pd.read_parquet(directory / "generations.parquet")
+            pop = pd.read_parquet(directory / "population.parquet")
+            progress.append(_with_cell(gens, kind, cell))
+            final.append(_with_cell(pop, kind, cell))
+            champion = json.loads((directory / "champion.json").read_text())
+            last = gens.iloc[-1]
+            runs.append(
+                {
+                    "kind": kind,
+                    **cell,
+                    "seed": int(cell["seed"]),
+                    "algorithm": None,
+                    "generations": len(gens),
+                    "episodes": None,
+                    "final_max_performance": float(last["max_performance"]),
+                    "final_mean_performance": float(last["mean_performance"]),
+                    "best_performance": float(champion["performance"]),
+                    "champion_complexity": int(last["champion_complexity"]),
+                }
+            )
+        else:
+            log = pd.read_parquet(directory / "log.parquet")
+            td.append(_with_cell(log, kind, cell))
+            runs.append(
+                {
+                    "kind": kind,
+                    "method": None,
+                    "variant": None,
+                    **cell,
+                    "seed": int(cell["seed"]),
+                    "generations": None,
+                    "episodes": int(study.td_episodes(cell["transfer"])),
+                    "final_mean_performance": float(log["performance"].iloc[-1]),
+                    "final_max_performance": None,
+                    "best_performance": None,
+                    "champion_complexity": None,
+                }
+            )
+    out = Path(out_dir)
+    frames = {"ne_progress.parquet": progress, "ne_final.parquet": final, "td_progress.parquet": td}
+    paths = {}
+    for name, parts in frames.items():
+        frame = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+        paths[name] = write_parquet(frame, out / name, meta)
+    paths["runs.parquet"] = write_parquet(pd.DataFrame(runs), out / "runs.parquet", meta)
+    return paths

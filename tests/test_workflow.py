@@ -1,0 +1,120 @@
+"""The whole workflow: planned jobs per config, the tiny study end to end, one-cell rebuilds, provenance,
+config errors before any job."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "config" / "tiny.yaml"
+
+
+def snakemake(workdir: Path, *args: str, config: Path | None = None, timeout: int = 900):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir)]
+    if config is not None:
+        cmd += ["--configfile", str(config)]
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+def planned(proc) -> dict[str, int]:
+    """Job counts per rule from a dry run's 'Job stats' table."""
+    text = proc.stdout + proc.stderr
+    table = text[text.index("Job stats:"):].split("\n\n")[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.MULTILINE)
+            if m.group(1) != "total"}
+
+
+def test_default_config_plans_every_cell(tmp_path):
+    proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "config.yaml")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    # 2 methods x 5 variants x 5 seeds x (1 source + 5 targets x 2) and 2 algorithms x 5 seeds x 11
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 550, "td_run": 110}
+
+
+def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    proc = snakemake(tmp_path, "-n", "--profile", str(ROOT / "profiles" / "slurm"), "all",
+                     config=ROOT / "config" / "thesis.yaml")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440}
+
+
+def test_thesis_config_plans_the_whole_study(tmp_path):
+    proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "thesis.yaml")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440}
+
+
+@pytest.fixture(scope="module")
+def tiny_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("tiny")
+    proc = snakemake(work, "--cores", "2", "all", config=TINY)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return work
+
+
+def test_tiny_study_builds_the_aggregate_datasets(tiny_study):
+    agg = tiny_study / "results" / "aggregate"
+    runs = pd.read_parquet(agg / "runs.parquet")
+    # NE: 2 methods x 2 variants x 2 seeds x (source + bt + nt); TD: 2 algorithms x 2 seeds x 3
+    assert (runs["kind"] == "ne").sum() == 24 and (runs["kind"] == "td").sum() == 12
+    assert set(runs["transfer"]) == {"source", "bt", "nt"}
+    assert len(pd.read_parquet(agg / "ne_progress.parquet")) == 24 * 2  # 2 generations each
+    assert len(pd.read_parquet(agg / "ne_final.parquet")) == 24 * 8  # population 8
+    td = pd.read_parquet(agg / "td_progress.parquet")
+    assert set(td["task"]) == {"3v2", "4v3"} and len(td) == 4 * (30 // 15) + 8 * (60 // 15)
+    cells = subprocess.run([sys.executable, "-m", "kat.cli", "cells", "--config", str(TINY)],
+                           capture_output=True, text=True, check=True).stdout.split()
+    assert len(cells) == 36 and all((tiny_study / c).is_dir() for c in cells)
+
+
+def test_rebuilding_one_cell_touches_only_it_and_its_dependants(tiny_study):
+    source = "results/runs/ne/method~neat/variant~ons/task~3v2/transfer~source/seed~01/generations.parquet"
+    alone = snakemake(tiny_study, "-n", "--cores", "2", "-f", source, config=TINY)
+    assert planned(alone) == {"ne_run": 1}
+    downstream = snakemake(tiny_study, "-n", "--cores", "2", "all", "-R", source, config=TINY)
+    # the source run, its one transfer run (4v3 bt, same method/variant/seed) and the aggregate
+    assert planned(downstream) == {"all": 1, "aggregate": 1, "ne_run": 2}
+    nothing = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY)
+    assert "Nothing to be done" in nothing.stdout + nothing.stderr
+
+
+def test_provenance_of_the_aggregate_lists_every_run(tiny_study):
+    proc = subprocess.run([sys.executable, "-m", "kat.cli", "provenance", "results/aggregate/runs.parquet"],
+                          capture_output=True, text=True, cwd=tiny_study)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    for cell in ("method~hyperneat/variant~os/task~4v3/transfer~bt/seed~00",
+                 "algorithm~sarsa/task~3v2/transfer~source/seed~01"):
+        assert cell in proc.stdout
+    assert "0 problems" in proc.stdout
+
+
+def test_a_changed_input_is_flagged_by_provenance(tiny_study, tmp_path):
+    copy = tmp_path / "copy"
+    shutil.copytree(tiny_study / "results", copy / "results")
+    log = copy / "results/runs/td/algorithm~q/task~4v3/transfer~nt/seed~00/log.parquet"
+    log.write_bytes(log.read_bytes() + b"x")
+    proc = subprocess.run([sys.executable, "-m", "kat.cli", "provenance", "results/aggregate/runs.parquet"],
+                          capture_output=True, text=True, cwd=copy)
+    assert proc.returncode == 1
+    assert "MISMATCH" in proc.stdout.upper()
+
+
+@pytest.mark.parametrize("edit,message", [
+    ("seeds: 2", "seeds: 0"), ("ne_variants: [os, ons]", "ne_variants: [os, xs]"),
+    ("pop_size: 8", "pop_size: -1"), ("target_tasks: [4v3]", "target_tasks: [2v2]"),
+    ("source_episodes: 30", "source_episode: 30"),
+])
+def test_config_errors_stop_before_any_job(tmp_path, edit, message):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(TINY.read_text().replace(edit, message))
+    proc = snakemake(tmp_path, "--cores", "2", "all", config=bad)
+    assert proc.returncode != 0
+    assert not (tmp_path / "results").exists()

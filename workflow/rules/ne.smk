@@ -1,0 +1,30 @@
+# Neuro-evolution cells: source runs (3v2, from scratch) and target runs with (bt) and without (nt)
+# transfer. A bt run reads the source run of the same method, variant and seed.
+
+
+def ne_source_of(wildcards):
+    if wildcards.transfer != "bt":
+        return []
+    cell = dict(wildcards, task=STUDY.source_task, transfer="source")
+    return f"{RESULTS}/{NE_PATTERN.format(**cell)}/population.pkl"
+
+
+rule ne_run:
+    input:
+        source=ne_source_of,
+    output:
+        **{a.replace(".", "_"): ne_run(a) for a in NE_ARTIFACTS},
+    log:
+        f"{RESULTS}/logs/{NE_PATTERN}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{NE_PATTERN}.tsv"
+    params:
+        study=lambda wildcards: {"ne": STUDY.ne.to_dict(), "sim": STUDY.sim.to_dict(),
+                                 "generations": STUDY.ne_generations(wildcards.transfer)},
+        kat_source=KAT_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=lambda wildcards: 60 if wildcards.method == "hyperneat" else 20,
+    script:
+        "../scripts/ne_run.py"
