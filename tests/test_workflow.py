@@ -118,3 +118,18 @@ def test_config_errors_stop_before_any_job(tmp_path, edit, message):
     proc = snakemake(tmp_path, "--cores", "2", "all", config=bad)
     assert proc.returncode != 0
     assert not (tmp_path / "results").exists()
+
+
+def test_the_schema_documents_every_setting():
+    import dataclasses
+
+    import yaml
+
+    from kat.ne.settings import NESettings
+    from kat.sim.params import SimParams
+    from kat.td.config import TDConfig
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())["properties"]
+    for section, cls in (("ne", NESettings), ("td", TDConfig), ("sim", SimParams)):
+        listed = set(schema[section]["properties"])
+        assert {f.name for f in dataclasses.fields(cls)} <= listed, section

@@ -179,7 +179,8 @@ def cell_paths(study: Study, results: str | Path = "results") -> list[tuple[str,
 
 
 def run_ne_cell(
-    study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None
+    study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None,
+    provenance: dict | None = None,
 ) -> dict[str, Path]:
     """Run one NE cell and write its artifacts; ``source_dir`` holds the source run of a ``bt`` cell."""
     from kat.ne.run import RunSpec, evolve, load_population, write_run
@@ -197,11 +198,12 @@ def run_ne_cell(
         study.ne,
         study.sim,
     )
-    return write_run(evolve(spec, initial, progress=progress), out_dir)
+    return write_run(evolve(spec, initial, progress=progress), out_dir, provenance)
 
 
 def run_td_cell(
-    study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None
+    study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None,
+    provenance: dict | None = None,
 ) -> None:
     """Run one TD cell (4500/15000 episodes at thesis scale) and write its artifacts."""
     from kat.td.run import TDRunSpec, Transfer, load_run, run_td
@@ -213,4 +215,4 @@ def run_td_cell(
     spec = TDRunSpec(
         cell["task"], int(cell["seed"]), config, study.td_episodes(cell["transfer"]), study.sim, transfer
     )
-    run_td(spec, out_dir, progress=progress)
+    run_td(spec, out_dir, progress=progress, provenance=provenance)

@@ -34,12 +34,68 @@ properties:
       its meaning and its source are listed in docs/fidelity.md); unknown keys and out-of-range values are
       refused before any job starts
     type: object
+    additionalProperties: false
+    properties:
+      pop_size: {type: integer, description: "default 150"}
+      trials: {type: integer, description: "default 30"}
+      source_generations: {type: integer, description: "default 30"}
+      target_generations: {type: integer, description: "default 100"}
+      weight_mutate_rate: {type: number, description: "default 0.05"}
+      weight_mutate_power: {type: number, description: "default 0.5"}
+      weight_replace_rate: {type: number, description: "default 0.01"}
+      weight_min: {type: number, description: "default -5.0"}
+      weight_max: {type: number, description: "default 5.0"}
+      bias_mutate_rate: {type: number, description: "default 0.05"}
+      conn_add_prob: {type: number, description: "default 0.1"}
+      node_add_prob: {type: number, description: "default 0.05"}
+      survival_threshold: {type: number, description: "default 0.2"}
+      elitism: {type: integer, description: "default 1"}
+      compatibility_threshold: {type: number, description: "default 3.0"}
+      compatibility_disjoint_coefficient: {type: number, description: "default 1.0"}
+      compatibility_weight_coefficient: {type: number, description: "default 0.4"}
+      max_species: {type: integer, description: "default 10"}
+      max_species_size: {type: integer, description: "default 30"}
+      threshold_step: {type: number, description: "default 0.3"}
+      threshold_min: {type: number, description: "default 0.3"}
+      max_stagnation: {type: integer, description: "default 15"}
+      prune_after: {type: integer, description: "default 10"}
+      prune_generations: {type: integer, description: "default 5"}
+      prune_conn_delete_prob: {type: number, description: "default 0.3"}
+      prune_node_delete_prob: {type: number, description: "default 0.1"}
+      neat_inputs: {type: string, description: "default 'fixed13'"}
+      neat_activation: {type: string, description: "default 'sigmoid'"}
+      novelty_k: {type: integer, description: "default 15"}
+      archive_size: {type: integer, description: "default 1000"}
+      archive_add: {type: integer, description: "default 10"}
+      novelty_threshold: {type: number, description: "default 0.03"}
+      rho: {type: number, description: "default 0.6"}
+      gns_c1: {type: number, description: "default 1.0"}
+      gns_c2: {type: number, description: "default 1.0"}
+      gns_c3: {type: number, description: "default 0.4"}
+      passes_max: {type: number, description: "default 20.0"}
+      normaliser_seconds: {type: number, description: "default 18.0"}
   td:
     description: >-
       TD settings, the fields of kat.td.config.TDConfig (Table 5.4 defaults) plus source_episodes and
       target_episodes; unknown keys and out-of-range values are refused before any job starts
     type: object
+    additionalProperties: false
     properties:
+      algorithm: {type: string, description: "default 'sarsa'"}
+      alpha: {type: number, description: "default 0.125"}
+      gamma: {type: number, description: "default 0.85"}
+      lam: {type: number, description: "default 0.0"}
+      epsilon: {type: [number, "null"], description: "default None"}
+      min_trace: {type: number, description: "default 0.01"}
+      terminal_reward: {type: string, description: "default 'elapsed'"}
+      n_tilings: {type: integer, description: "default 32"}
+      distance_width: {type: number, description: "default 3.0"}
+      angle_width: {type: number, description: "default 10.0"}
+      centre_range: {type: number, description: "default 14.14"}
+      pair_range: {type: number, description: "default 28.28"}
+      angle_range: {type: number, description: "default 180.0"}
+      block: {type: integer, description: "default 150"}
+      norm_seconds: {type: number, description: "default 18.0"}
       source_episodes: {type: integer, minimum: 1, description: learning episodes in the source task}
       target_episodes: {type: integer, minimum: 1, description: learning episodes in a target task}
   sim:

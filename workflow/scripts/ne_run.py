@@ -4,15 +4,19 @@ import sys
 import time
 from pathlib import Path
 
-from kat.provenance import record_outputs
+from kat.provenance import stable_record, write_sidecar
 from kat.study import Study, run_ne_cell
 
 sm = snakemake  # noqa: F821
 cell = {k: sm.wildcards[k] for k in ("method", "variant", "task", "transfer", "seed")}
 source = Path(sm.input.source).parent if sm.input.source else None
 start = time.time()
+# the stable part also goes into the run's Parquet metadata; the sidecars add hashes, times, host
+stable = stable_record(sm.rule, cell, dict(sm.params.study), list(sm.input))
 with open(sm.log[0], "w") as log:
     sys.stderr = log
     run_ne_cell(Study.from_config(sm.config), cell, Path(sm.output.generations_parquet).parent, source,
-                progress=log)
-record_outputs(list(sm.output), sm.rule, cell, dict(sm.params.study), list(sm.input), start, time.time())
+                progress=log, provenance=stable)
+end = time.time()
+for output in sm.output:
+    write_sidecar(output, stable, start, end)

@@ -355,10 +355,12 @@ ARTIFACTS = (
 )
 
 
-def write_run(result: RunResult, out_dir: str | Path) -> dict[str, Path]:
+def write_run(result: RunResult, out_dir: str | Path, provenance: dict | None = None) -> dict[str, Path]:
     """Write a run's artifacts atomically; everything but timings.parquet is a pure function of the spec."""
     out = Path(out_dir)
     meta = {"run": result.spec.to_dict(), "kat_version": kat.__version__}
+    if provenance:
+        meta["provenance"] = provenance  # the stable part of the workflow's record (kat.provenance)
     paths = {name: out / name for name in ARTIFACTS}
     write_parquet(result.generations, paths["generations.parquet"], meta)
     write_parquet(result.final, paths["population.parquet"], meta)

@@ -149,7 +149,7 @@ def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr) -> TDResult
     return TDResult(spec, pd.DataFrame(rows), learner.weights, learner.coding)
 
 
-def write_run(result: TDResult, out_dir: str | Path) -> dict[str, Path]:
+def write_run(result: TDResult, out_dir: str | Path, provenance: dict | None = None) -> dict[str, Path]:
     """Write the run's artifacts atomically (the log last: its presence marks a finished run)."""
     out = Path(out_dir)
     paths = {name: out / name for name in (WEIGHTS_FILE, RUN_FILE, LOG_FILE)}
@@ -161,7 +161,7 @@ def write_run(result: TDResult, out_dir: str | Path) -> dict[str, Path]:
     }
     with atomic_path(paths[RUN_FILE]) as tmp:
         tmp.write_text(json.dumps(meta, indent=1, sort_keys=True) + "\n")
-    write_parquet(result.log, paths[LOG_FILE], meta)
+    write_parquet(result.log, paths[LOG_FILE], meta | ({"provenance": provenance} if provenance else {}))
     return paths
 
 
@@ -185,8 +185,9 @@ def load_run(path: str | Path) -> SavedRun:
     return SavedRun(task, config, coding, weights, meta, path)
 
 
-def run_td(spec: TDRunSpec, out_dir: str | Path, progress: TextIO | None = sys.stderr) -> TDResult:
+def run_td(spec: TDRunSpec, out_dir: str | Path, progress: TextIO | None = sys.stderr,
+           provenance: dict | None = None) -> TDResult:
     """Learn and write the artifacts: ``learn_run`` then ``write_run``."""
     result = learn_run(spec, progress)
-    write_run(result, out_dir)
+    write_run(result, out_dir, provenance)
     return result
