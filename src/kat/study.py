@@ -98,56 +98,23 @@ class Study:
 
     # ---- cells ----
 
+    def _runs(self, seed: int) -> list[tuple[str, str, str]]:
+        """(task, transfer) of one seed's runs: the source run, then every target with and without."""
+        label = seed_label(seed)
+        runs = [(self.source_task, "source", label)]
+        runs += [(task, transfer, label) for task in self.target_tasks for transfer in ("bt", "nt")]
+        return runs
+
     def ne_cells(self) -> list[dict]:
-        cells = []
-        for method in self.methods:
-            for variant in self.variants:
-                for seed in self.seeds:
-                    cells.append(
-                        {
-                            "method": method,
-                            "variant": variant,
-                            "task": self.source_task,
-                            "transfer": "source",
-                            "seed": seed_label(seed),
-                        }
-                    )
-                    for task in self.target_tasks:
-                        for transfer in ("bt", "nt"):
-                            cells.append(
-                                {
-                                    "method": method,
-                                    "variant": variant,
-                                    "task": task,
-                                    "transfer": transfer,
-                                    "seed": seed_label(seed),
-                                }
-                            )
-        return cells
+        """Every NE cell: method x variant x seed x (source, targets x {bt, nt})."""
+        return [{"method": m, "variant": v, "task": task, "transfer": transfer, "seed": seed}
+                for m in self.methods for v in self.variants for s in self.seeds
+                for task, transfer, seed in self._runs(s)]
 
     def td_cells(self) -> list[dict]:
-        cells = []
-        for algorithm in self.algorithms:
-            for seed in self.seeds:
-                cells.append(
-                    {
-                        "algorithm": algorithm,
-                        "task": self.source_task,
-                        "transfer": "source",
-                        "seed": seed_label(seed),
-                    }
-                )
-                for task in self.target_tasks:
-                    for transfer in ("bt", "nt"):
-                        cells.append(
-                            {
-                                "algorithm": algorithm,
-                                "task": task,
-                                "transfer": transfer,
-                                "seed": seed_label(seed),
-                            }
-                        )
-        return cells
+        """Every TD cell: algorithm x seed x (source, targets x {bt, nt})."""
+        return [{"algorithm": a, "task": task, "transfer": transfer, "seed": seed}
+                for a in self.algorithms for s in self.seeds for task, transfer, seed in self._runs(s)]
 
     def check_ne_cell(self, method: str, variant: str, task: str, transfer: str) -> None:
         """Refuse wildcard combinations that are not cells of this study (clear error for -f PATH)."""
