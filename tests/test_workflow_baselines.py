@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -47,6 +48,8 @@ def test_workflow_runs_the_baselines(tmp_path):
         frame = pd.read_parquet(work / f"results/baselines/task~{task}.parquet")
         assert len(frame) == 60 and set(frame["policy"]) == {"hold", "handcoded"}
         assert (work / f"results/logs/baselines/task~{task}.log").read_text().count("mean hold") == 2
+        sidecar = json.loads((work / f"results/baselines/task~{task}.parquet.prov.json").read_text())
+        assert sidecar["rule"] == "baselines" and sidecar["cell"] == {"task": task}
     again = _snakemake(work, config, *BASELINE_TARGETS, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
 

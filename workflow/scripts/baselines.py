@@ -1,14 +1,17 @@
-"""Snakemake adapter: evaluate the baseline policies in one task (logic lives in kat.sim.baseline_runs)."""
+"""Snakemake adapter: evaluate the baseline policies in one task (logic in kat.sim.baseline_runs), then
+the artifact's provenance sidecar."""
 
+import time
+
+from kat.provenance import stable_record, write_sidecar
 from kat.sim.baseline_runs import run_baselines
 
-run_baselines(
-    task=snakemake.wildcards.task,  # noqa: F821
-    policies=snakemake.params.policies,  # noqa: F821
-    episodes=snakemake.params.episodes,  # noqa: F821
-    seed=snakemake.params.seed,  # noqa: F821
-    sim=snakemake.params.sim,  # noqa: F821
-    out=snakemake.output[0],  # noqa: F821
-    log=snakemake.log[0],  # noqa: F821
-    threads=snakemake.threads,  # noqa: F821
-)
+sm = snakemake  # noqa: F821
+cell = {"task": sm.wildcards.task}
+config = {"policies": list(sm.params.policies), "episodes": sm.params.episodes, "seed": sm.params.seed,
+          "sim": dict(sm.params.sim)}
+start = time.time()
+stable = stable_record(sm.rule, cell, config, [])
+run_baselines(task=sm.wildcards.task, policies=sm.params.policies, episodes=sm.params.episodes,
+              seed=sm.params.seed, sim=sm.params.sim, out=sm.output[0], log=sm.log[0], threads=sm.threads)
+write_sidecar(sm.output[0], stable, start, time.time())
