@@ -12,19 +12,13 @@ import kat
 
 
 def _sim_params(path: str | None):
+    """Simulator parameters from a YAML file: its ``sim:`` mapping, or the whole file when it has none."""
+    from kat.settings import load_sections
     from kat.sim import SimParams
 
-    if not path:
-        return SimParams()
+    (whole,) = load_sections(path, (None,), "kat sim")
     try:
-        data = yaml.safe_load(Path(path).read_text()) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        raise SystemExit(f"kat: cannot read simulator parameters from {path}: {exc}") from None
-    if not isinstance(data, dict):
-        raise SystemExit(f"kat: {path} must hold a mapping of simulator parameters")
-    data = data.get("sim", data)
-    try:
-        return SimParams.from_dict(data)
+        return SimParams.from_dict(whole.get("sim", whole))
     except (TypeError, ValueError) as exc:
         raise SystemExit(f"kat: bad simulator parameters in {path}: {exc}") from None
 

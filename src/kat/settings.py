@@ -18,8 +18,9 @@ def from_mapping(cls, values: dict | None, what: str):
     return cls(**values)
 
 
-def load_sections(path: str | None, names: tuple[str, ...], command: str) -> list[dict]:
-    """The mappings ``names`` (e.g. ("ne", "sim")) of a YAML config file, {} for each when no file."""
+def load_sections(path: str | None, names: tuple[str | None, ...], command: str) -> list[dict]:
+    """The mappings ``names`` (e.g. ("ne", "sim")) of a YAML config file, {} for each when no file;
+    the name None stands for the whole file."""
     if not path:
         return [{} for _ in names]
     try:
@@ -28,7 +29,7 @@ def load_sections(path: str | None, names: tuple[str, ...], command: str) -> lis
         raise SystemExit(f"{command}: cannot read {path}: {exc}") from None
     if not isinstance(data, dict):
         raise SystemExit(f"{command}: {path} must hold a mapping")
-    return [dict(data.get(name) or {}) for name in names]
+    return [dict(data if name is None else (data.get(name) or {})) for name in names]
 
 
 def parse_overrides(items: list[str], command: str) -> dict:
