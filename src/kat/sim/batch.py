@@ -12,10 +12,9 @@ import numpy as np
 from kat.policies.decide import decide, needs_bev, needs_view13
 from kat.policies.table import Policy, PolicyTable
 from kat.rng import stream_state_into
-from kat.sim.behaviours import prediction_tables
-from kat.sim.episode import begin_cycle, finish_cycle, reset
+from kat.sim.episode import allocate_work, begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
-from kat.sim.params import P_BEV, P_HORIZON, SimParams
+from kat.sim.params import P_BEV, SimParams
 from kat.sim.state import (
     C_CYCLE,
     C_DECISIONS,
@@ -24,7 +23,6 @@ from kat.sim.state import (
     C_PASSES,
     END_REASONS,
     N_COUNTERS,
-    N_GRID,
     N_SUMS,
     S_BALL_CENTRE,
     S_DISPERSION,
@@ -46,19 +44,12 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, epis
     When ``trace`` has rows, the first episode's world array is recorded there at the start of every
     cycle and after the last one (``trace[t]``; at most ``trace.shape[0]`` rows)."""
     n = n_keepers + n_takers
-    horizon = int(prm[P_HORIZON])
     released = prm[P_BEV] != 0.0
     world = np.zeros((n + 1, 6))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     sums = np.zeros(N_SUMS)
     rng = np.zeros(4, dtype=np.uint64)
-    tables = np.zeros((2, horizon))
-    prediction_tables(prm, tables)
-    icyc = np.zeros(n, dtype=np.int64)
-    acc = np.zeros((n + 1, 2))
-    inv = np.zeros((n + 1, N_GRID), dtype=np.float32)
-    grid = np.zeros((5, N_GRID))
-    order = np.zeros(n, dtype=np.int64)
+    tables, icyc, acc, inv, grid, order = allocate_work(prm, n)
     mates = np.zeros(n, dtype=np.int64)
     takers = np.zeros(n, dtype=np.int64)
     full = np.zeros(4 * n_keepers + 2 * n_takers - 3)

@@ -7,10 +7,9 @@ import numba as nb
 import numpy as np
 
 from kat.rng import stream_state_into
-from kat.sim.behaviours import prediction_tables
-from kat.sim.episode import begin_cycle, finish_cycle, reset
+from kat.sim.episode import allocate_work, begin_cycle, finish_cycle, reset
 from kat.sim.observe import BEV_CELLS, bev_into, full_state_into, keeper_cells_into, view13_from_orders
-from kat.sim.params import P_HORIZON, SimParams
+from kat.sim.params import SimParams
 from kat.sim.state import (
     C_CYCLE,
     C_DECISIONS,
@@ -20,7 +19,6 @@ from kat.sim.state import (
     END_REASONS,
     S_BALL_CENTRE,
     S_DISPERSION,
-    new_scratch,
     new_state,
 )
 from kat.sim.task import Task
@@ -69,8 +67,7 @@ class KeepawayEnv:
         self._prm = self.params.to_array()
         n = self.task.n_players
         self.world, self.counters, self.sums, self.rng = new_state(n)
-        self._scratch = new_scratch(n, int(self._prm[P_HORIZON]))
-        prediction_tables(self._prm, self._scratch[0])
+        self._scratch = allocate_work(self._prm, n)
         self._mates = np.zeros(n, dtype=np.int64)
         self._takers = np.zeros(n, dtype=np.int64)
         self._pending = False

@@ -20,9 +20,10 @@ from kat.sim.behaviours import (
     mark_target,
     pass_ball,
     predicted_ball,
+    prediction_tables,
 )
 from kat.sim.observe import sort_by_distance
-from kat.sim.params import P_CONE, P_COS_TURN, P_HALF, P_HOLD_R, P_KD, P_MAX_CYCLES, P_TURNOVER
+from kat.sim.params import P_CONE, P_COS_TURN, P_HALF, P_HOLD_R, P_HORIZON, P_KD, P_MAX_CYCLES, P_TURNOVER
 from kat.sim.physics import collide, move_all, turn_to
 from kat.sim.state import (
     BX,
@@ -42,6 +43,7 @@ from kat.sim.state import (
     END_CAP,
     END_OUT_OF_BOUNDS,
     END_TURNOVER,
+    N_GRID,
     S_BALL_CENTRE,
     S_DISPERSION,
     VX,
@@ -52,6 +54,18 @@ from kat.sim.state import (
 
 # Inlined into the episode loops that call them: calls with array arguments cost reference counting.
 _jit = nb.njit(cache=True, nogil=True, inline="always")
+
+
+@_jit
+def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
+    """The per-cycle work arrays of an episode with ``n_players`` players: prediction tables (2, H)
+    (filled), intercept cycles (n,), accelerations (n + 1, 2), float32 inverse distances to the GetOpen
+    grid plus a congestion row (n + 1, 25), GetOpen work space (5, 25) and a player order (n,)."""
+    tables = np.zeros((2, int(prm[P_HORIZON])))
+    prediction_tables(prm, tables)
+    return (tables, np.zeros(n_players, dtype=np.int64), np.zeros((n_players + 1, 2)),
+            np.zeros((n_players + 1, N_GRID), dtype=np.float32), np.zeros((5, N_GRID)),
+            np.zeros(n_players, dtype=np.int64))
 
 
 @_jit

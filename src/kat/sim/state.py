@@ -51,18 +51,3 @@ def new_state(n_players: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
         np.zeros(N_SUMS),
         np.zeros(4, dtype=np.uint64),
     )
-
-
-def new_scratch(n_players: int, horizon: int) -> tuple[np.ndarray, ...]:
-    """Per-cycle work arrays: prediction tables (2, H) (fill them with behaviours.prediction_tables),
-    intercept cycles (n,), accelerations (n + 1, 2),
-    float32 inverse distances to the GetOpen grid plus a work row (n + 1, 25), GetOpen work space
-    (5, 25), a player order (n,)."""
-    return (
-        np.zeros((2, horizon)),
-        np.zeros(n_players, dtype=np.int64),
-        np.zeros((n_players + 1, 2)),
-        np.zeros((n_players + 1, N_GRID), dtype=np.float32),
-        np.zeros((5, N_GRID)),
-        np.zeros(n_players, dtype=np.int64),
-    )

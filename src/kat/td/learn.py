@@ -27,11 +27,11 @@ import numba as nb
 import numpy as np
 
 from kat.rng import rng_randint, rng_uniform, stream_state_into
-from kat.sim.behaviours import prediction_tables
 from kat.sim.env import advance, start
+from kat.sim.episode import allocate_work
 from kat.sim.observe import full_state_into
-from kat.sim.params import P_HORIZON, SimParams
-from kat.sim.state import C_CYCLE, C_DECISIONS, C_END, C_HOLDER, C_PASSES, N_COUNTERS, N_GRID, N_SUMS
+from kat.sim.params import SimParams
+from kat.sim.state import C_CYCLE, C_DECISIONS, C_END, C_HOLDER, C_PASSES, N_COUNTERS, N_SUMS
 from kat.sim.task import Task
 from kat.td.config import TDConfig
 from kat.td.tiles import TileCoding, tiles_into
@@ -246,14 +246,7 @@ def learn_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, fi
     sums = np.zeros(N_SUMS)
     rng = np.zeros(4, dtype=np.uint64)
     lrng = np.zeros(4, dtype=np.uint64)
-    horizon = int(prm[P_HORIZON])
-    tables = np.zeros((2, horizon))
-    prediction_tables(prm, tables)
-    icyc = np.zeros(n, dtype=np.int64)
-    acc = np.zeros((n + 1, 2))
-    inv = np.zeros((n + 1, N_GRID), dtype=np.float32)
-    grid = np.zeros((5, N_GRID))
-    order = np.zeros(n, dtype=np.int64)
+    tables, icyc, acc, inv, grid, order = allocate_work(prm, n)
     mates = np.zeros(n, dtype=np.int64)
     takers = np.zeros(n, dtype=np.int64)
     state = np.zeros(4 * n_keepers + 2 * n_takers - 3)
