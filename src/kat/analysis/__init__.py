@@ -1,0 +1,1 @@
+"""Analysis of a finished study: measures, statistics, tables, figures, claims."""
