@@ -1,0 +1,107 @@
+"""The aggregate datasets an analysis reads, with the study's labels in the thesis's order."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from kat.sim.task import Task
+
+METHODS = ("neat", "hyperneat")
+VARIANTS = ("os", "ns", "ons", "gns", "ogn")
+# Appendices B-D list variants in this order (N(NS), HN(NS), N(OS), ...; NS-OS, NS-ONS, ...).
+PAIRWISE_VARIANTS = ("ns", "os", "ons", "gns", "ogn")
+ALGORITHMS = ("sarsa", "q")
+TRANSFERS = ("bt", "nt")
+
+METHOD_LABEL = {"neat": "NEAT", "hyperneat": "HyperNEAT"}
+METHOD_SHORT = {"neat": "N", "hyperneat": "HN"}
+VARIANT_LABEL = {v: v.upper() for v in VARIANTS}
+ALGORITHM_LABEL = {"sarsa": "SARSA(λ)", "q": "Q(λ)"}
+TRANSFER_LABEL = {"bt": "behaviour transfer", "nt": "no transfer"}
+# One colour per variant (and per TD algorithm) in every figure.
+VARIANT_COLOUR = {"os": "#1f77b4", "ns": "#ff7f0e", "ons": "#2ca02c", "gns": "#d62728", "ogn": "#9467bd"}
+ALGORITHM_COLOUR = {"sarsa": "#8c564b", "q": "#7f7f7f"}
+METHOD_COLOUR = {"neat": "#17becf", "hyperneat": "#bcbd22"}
+
+DATASET_FILES = {
+    "runs": "runs.parquet",
+    "ne_progress": "ne_progress.parquet",
+    "ne_final": "ne_final.parquet",
+    "td_progress": "td_progress.parquet",
+}
+
+
+def task_key(name: str) -> tuple[int, int]:
+    """Order tasks as the thesis does: by keepers, then takers (4v3, 5v3, 5v4, 6v4, 6v5)."""
+    task = Task.parse(name)
+    return task.keepers, task.takers
+
+
+def ordered(values, order: tuple[str, ...]) -> tuple[str, ...]:
+    present = set(values)
+    return tuple(v for v in order if v in present)
+
+
+def combo_label(method: str, variant: str) -> str:
+    """The thesis's label of a method x variant combination, e.g. ``HN(ONS)``."""
+    return f"{METHOD_SHORT[method]}({variant.upper()})"
+
+
+@dataclass(frozen=True)
+class StudyData:
+    """The four aggregate datasets of a study (``kat.aggregate``), target-task rows of interest first.
+
+    runs: one row per run; ne_progress: one row per NE run and generation; ne_final: one row per genome
+    of an NE run's final generation; td_progress: one row per TD run and episode block.
+    """
+
+    runs: pd.DataFrame
+    ne_progress: pd.DataFrame
+    ne_final: pd.DataFrame
+    td_progress: pd.DataFrame
+
+    @classmethod
+    def load(cls, directory: str | Path) -> StudyData:
+        """Read ``results/aggregate`` (or any directory holding the four datasets)."""
+        directory = Path(directory)
+        missing = [name for name in DATASET_FILES.values() if not (directory / name).is_file()]
+        if missing:
+            raise FileNotFoundError(
+                f"{directory}: missing aggregate datasets {missing}; run the aggregate rule"
+            )
+        frames = {key: pd.read_parquet(directory / name) for key, name in DATASET_FILES.items()}
+        return cls(**frames)
+
+    def _ne_runs(self) -> pd.DataFrame:
+        return self.runs[self.runs["kind"] == "ne"] if len(self.runs) else self.runs
+
+    def _td_runs(self) -> pd.DataFrame:
+        return self.runs[self.runs["kind"] == "td"] if len(self.runs) else self.runs
+
+    @property
+    def tasks(self) -> tuple[str, ...]:
+        """Target tasks present, easiest first."""
+        if not len(self.runs):
+            return ()
+        names = self.runs.loc[self.runs["transfer"] != "source", "task"].unique()
+        return tuple(sorted(names, key=task_key))
+
+    @property
+    def methods(self) -> tuple[str, ...]:
+        return ordered(self._ne_runs().get("method", ()), METHODS)
+
+    @property
+    def variants(self) -> tuple[str, ...]:
+        return ordered(self._ne_runs().get("variant", ()), VARIANTS)
+
+    @property
+    def algorithms(self) -> tuple[str, ...]:
+        return ordered(self._td_runs().get("algorithm", ()), ALGORITHMS)
+
+    @property
+    def combos(self) -> tuple[tuple[str, str], ...]:
+        """Method x variant combinations in appendix B's order (variant-major from NS, NEAT first)."""
+        return tuple((m, v) for v in ordered(self.variants, PAIRWISE_VARIANTS) for m in self.methods)

@@ -1,0 +1,103 @@
+"""The study's statistics: two-sided Mann-Whitney U tests and Cohen's d, defined for degenerate samples."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+ALPHA = 0.05
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One two-sample comparison: ``a`` against ``b``.
+
+    p: two-sided Mann-Whitney p (NaN when a sample is empty); d: signed Cohen's d, positive when ``a``
+    has the larger mean; min_p: the smallest p any data of these sample sizes could give, so a test
+    that could never reach ``ALPHA`` is recognisable as underpowered rather than negative.
+    """
+
+    n_a: int
+    n_b: int
+    mean_a: float
+    mean_b: float
+    u: float
+    p: float
+    d: float
+    min_p: float
+
+    @property
+    def significant(self) -> bool:
+        return bool(self.p < ALPHA)
+
+    @property
+    def can_be_significant(self) -> bool:
+        return bool(self.min_p < ALPHA)
+
+    @property
+    def direction(self) -> int:
+        """+1 when ``a`` is larger on average, -1 when smaller, 0 when equal or undefined."""
+        if not (math.isfinite(self.mean_a) and math.isfinite(self.mean_b)) or self.mean_a == self.mean_b:
+            return 0
+        return 1 if self.mean_a > self.mean_b else -1
+
+
+def _clean(sample) -> np.ndarray:
+    values = np.asarray(sample, dtype=np.float64).ravel()
+    return values[np.isfinite(values)]
+
+
+def min_p_value(n_a: int, n_b: int) -> float:
+    """Smallest two-sided exact Mann-Whitney p for sample sizes ``n_a``, ``n_b``: 2 / C(n_a + n_b, n_a)."""
+    if n_a < 1 or n_b < 1:
+        return math.nan
+    return min(1.0, 2.0 / math.comb(n_a + n_b, n_a))
+
+
+def mann_whitney(a, b) -> tuple[float, float]:
+    """(U of ``a``, two-sided p) of the Mann-Whitney U test, as scipy computes it (exact for small
+    untied samples, normal approximation with tie correction otherwise). Non-finite values are
+    dropped; an empty sample gives NaN; samples whose values are all one tie give p = 1."""
+    a, b = _clean(a), _clean(b)
+    if len(a) == 0 or len(b) == 0:
+        return math.nan, math.nan
+    if np.all(np.concatenate([a, b]) == a[0]):
+        return len(a) * len(b) / 2.0, 1.0
+    result = stats.mannwhitneyu(a, b, alternative="two-sided")
+    return float(result.statistic), float(result.pvalue)
+
+
+def cohens_d(a, b) -> float:
+    """Signed Cohen's d with the pooled standard deviation (n - 1 weights).
+
+    Degenerate cases: fewer than two values in total beyond one per sample gives NaN; a pooled standard
+    deviation of zero gives 0 when the means are equal and +/-inf when they differ."""
+    a, b = _clean(a), _clean(b)
+    if len(a) == 0 or len(b) == 0 or len(a) + len(b) < 3:
+        return math.nan
+    diff = float(a.mean() - b.mean())
+    pooled = (
+        (len(a) - 1) * a.var(ddof=1 if len(a) > 1 else 0) + (len(b) - 1) * b.var(ddof=1 if len(b) > 1 else 0)
+    ) / (len(a) + len(b) - 2)
+    if pooled == 0.0:
+        return 0.0 if diff == 0.0 else math.copysign(math.inf, diff)
+    return diff / math.sqrt(pooled)
+
+
+def compare(a, b) -> Comparison:
+    """Mann-Whitney and Cohen's d of ``a`` against ``b``."""
+    a, b = _clean(a), _clean(b)
+    u, p = mann_whitney(a, b)
+    return Comparison(
+        len(a),
+        len(b),
+        float(a.mean()) if len(a) else math.nan,
+        float(b.mean()) if len(b) else math.nan,
+        u,
+        p,
+        cohens_d(a, b),
+        min_p_value(len(a), len(b)),
+    )

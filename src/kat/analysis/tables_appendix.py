@@ -1,0 +1,170 @@
+"""Appendix B (Mann-Whitney p-values), C (complexity p-values) and D (Cohen's d) tables."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import pandas as pd
+
+from kat.analysis import measures
+from kat.analysis.data import PAIRWISE_VARIANTS, StudyData, ordered
+from kat.analysis.labels import combo_key, labels_for, task_label, task_table_id
+from kat.analysis.stats import compare
+from kat.analysis.table import Table
+
+# Per-run samples the appendices compare: (measure name, unit, frame builder, value column).
+MEASURES: dict[str, tuple[str, Callable[[StudyData], pd.DataFrame], str]] = {
+    "efficiency": (
+        "generations to the threshold (censored runs count as the budget)",
+        measures.ne_efficiency,
+        "generations",
+    ),
+    "performance": ("normalised task performance", measures.ne_task_performance, "performance"),
+    "complexity": ("normalised complexity of the best final genome", measures.ne_complexity, "normalised"),
+}
+
+
+Samples = dict[tuple[str, str, str, str], list[float]]
+
+
+def measure_samples(data: StudyData, measure: str) -> Samples:
+    """Per-run values of ``measure`` keyed by (method, variant, task, transfer)."""
+    _, build, column = MEASURES[measure]
+    frame = build(data)
+    return {
+        key: group[column].tolist() for key, group in frame.groupby(["method", "variant", "task", "transfer"])
+    }
+
+
+def _record(row: str, column: str, a, b, diagonal: bool = False) -> dict:
+    if diagonal:
+        return {
+            "row": row,
+            "column": column,
+            "p": math.nan,
+            "d": math.nan,
+            "value": math.nan,
+            "n_a": len(a),
+            "n_b": len(b),
+            "mean_a": math.nan,
+            "mean_b": math.nan,
+            "diagonal": True,
+        }
+    c = compare(a, b)
+    return {
+        "row": row,
+        "column": column,
+        "p": c.p,
+        "d": c.d,
+        "value": abs(c.d),
+        "n_a": c.n_a,
+        "n_b": c.n_b,
+        "mean_a": c.mean_a,
+        "mean_b": c.mean_b,
+        "diagonal": False,
+    }
+
+
+def _p_table(data: StudyData, samples: Samples, measure: str, task: str, cross: bool, table_id: str) -> Table:
+    keys = [combo_key(m, v) for m, v in data.combos]
+    records = []
+    for row in keys:
+        for column in keys:
+            a = samples.get((*row.split("/"), task, "bt"), [])
+            b = samples.get((*column.split("/"), task, "nt" if cross else "bt"), [])
+            records.append(_record(row, column, a, b, diagonal=(row == column and not cross)))
+    unit = MEASURES[measure][0]
+    what = "behaviour transfer (rows) vs no transfer (columns)" if cross else "with behaviour transfer"
+    return Table(
+        table_id,
+        f"{measure.capitalize()} Mann-Whitney tests, {task_label(task)}, {what}",
+        "p_value",
+        keys,
+        keys,
+        pd.DataFrame(records),
+        caption=f"Two-sided Mann-Whitney U p-values of {unit}; ∅ marks p ≥ 0.05. N = NEAT, HN = HyperNEAT.",
+        labels=labels_for(keys, combos=True),
+    )
+
+
+def _pair_keys(data: StudyData) -> list[tuple[str, str]]:
+    variants = ordered(data.variants, PAIRWISE_VARIANTS)
+    return [(a, b) for i, a in enumerate(variants) for b in variants[i + 1 :]]
+
+
+def _pairs_table(data: StudyData, samples: Samples, measure: str, table_id: str) -> Table:
+    """D.1 / D.12: |d| between variant pairs (both with transfer), per method and task."""
+    methods = [m for m in ("hyperneat", "neat") if m in data.methods]
+    columns = [f"{m}/{t}" for m in methods for t in data.tasks]
+    rows, records = [], []
+    for a, b in _pair_keys(data):
+        row = f"{a}-{b}"
+        rows.append(row)
+        for column in columns:
+            method, task = column.split("/")
+            records.append(
+                _record(
+                    row,
+                    column,
+                    samples.get((method, a, task, "bt"), []),
+                    samples.get((method, b, task, "bt"), []),
+                )
+            )
+    return Table(
+        table_id,
+        f"Cohen's d of {measure} between variants (behaviour transfer)",
+        "effect",
+        rows,
+        columns,
+        pd.DataFrame(records),
+        caption=f"|d| with the pooled standard deviation, of {MEASURES[measure][0]}; the signed d "
+        "(first variant minus second) is in the CSV.",
+        labels=labels_for(rows + columns),
+    )
+
+
+def _transfer_d_table(data: StudyData, samples: Samples, measure: str, task: str, table_id: str) -> Table:
+    """D.2-D.11: |d| of each variant with transfer (rows) against each variant without (columns),
+    within each method."""
+    variants = ordered(data.variants, PAIRWISE_VARIANTS)
+    methods = [m for m in ("hyperneat", "neat") if m in data.methods]
+    columns = [f"{m}/{v}" for m in methods for v in variants]
+    records = []
+    for row in variants:
+        for column in columns:
+            method, variant = column.split("/")
+            records.append(
+                _record(
+                    row,
+                    column,
+                    samples.get((method, row, task, "bt"), []),
+                    samples.get((method, variant, task, "nt"), []),
+                )
+            )
+    return Table(
+        table_id,
+        f"Cohen's d of {measure}, {task_label(task)}: behaviour transfer (rows) vs no transfer (columns)",
+        "effect",
+        list(variants),
+        columns,
+        pd.DataFrame(records),
+        caption=f"|d| of {MEASURES[measure][0]}; signed d (transfer minus no transfer) in the CSV.",
+        labels=labels_for(list(variants) + columns),
+    )
+
+
+def appendix_tables(data: StudyData) -> list[Table]:
+    """B.1-B.20, C.1-C.5, D.1-D.12 for the target tasks present."""
+    samples = {measure: measure_samples(data, measure) for measure in MEASURES}
+    eff, perf, cx = samples["efficiency"], samples["performance"], samples["complexity"]
+    tables = [_p_table(data, eff, "efficiency", t, False, task_table_id("B", 1, t)) for t in data.tasks]
+    tables += [_p_table(data, eff, "efficiency", t, True, task_table_id("B", 6, t)) for t in data.tasks]
+    tables += [_p_table(data, perf, "performance", t, False, task_table_id("B", 11, t)) for t in data.tasks]
+    tables += [_p_table(data, perf, "performance", t, True, task_table_id("B", 16, t)) for t in data.tasks]
+    tables += [_p_table(data, cx, "complexity", t, False, task_table_id("C", 1, t)) for t in data.tasks]
+    tables.append(_pairs_table(data, perf, "performance", "D.1"))
+    tables += [_transfer_d_table(data, perf, "performance", t, task_table_id("D", 2, t)) for t in data.tasks]
+    tables += [_transfer_d_table(data, eff, "efficiency", t, task_table_id("D", 7, t)) for t in data.tasks]
+    tables.append(_pairs_table(data, eff, "efficiency", "D.12"))
+    return tables
