@@ -14,6 +14,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "config" / "tiny.yaml"
+# Five target tasks: 8 chapter tables + B.1-B.20, C.1-C.5 + D.1-D.12; 18 figures (4.3-4.14, 5.1-5.3, E.1-E.3).
+ANALYSIS = {"analysis_table": 45, "analysis_figure": 18, "analysis_tables_index": 1, "analysis_claims": 1}
+# The tiny study (4v3 only, OS and ONS): 8 + 5 + 4 tables; no SOM of GNS/OGN (E.3), 5 SOMs fewer.
+TINY_ANALYSIS = {"analysis_table": 17, "analysis_figure": 13, "analysis_tables_index": 1,
+                 "analysis_claims": 1}
 
 
 def snakemake(workdir: Path, *args: str, config: Path | None = None, timeout: int = 900):
@@ -35,7 +40,8 @@ def test_default_config_plans_every_cell(tmp_path):
     proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "config.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
     # 2 methods x 5 variants x 5 seeds x (1 source + 5 targets x 2) and 2 algorithms x 5 seeds x 11
-    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 550, "td_run": 110}
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 550, "td_run": 110,
+                             **ANALYSIS}
 
 
 def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
@@ -43,13 +49,15 @@ def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
     proc = snakemake(tmp_path, "-n", "--profile", str(ROOT / "profiles" / "slurm"), "all",
                      config=ROOT / "config" / "thesis.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440}
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
+                             **ANALYSIS}
 
 
 def test_thesis_config_plans_the_whole_study(tmp_path):
     proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "thesis.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440}
+    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
+                             **ANALYSIS}
 
 
 @pytest.fixture(scope="module")
@@ -80,10 +88,45 @@ def test_rebuilding_one_cell_touches_only_it_and_its_dependants(tiny_study):
     alone = snakemake(tiny_study, "-n", "--cores", "2", "-f", source, config=TINY)
     assert planned(alone) == {"ne_run": 1}
     downstream = snakemake(tiny_study, "-n", "--cores", "2", "all", "-R", source, config=TINY)
-    # the source run, its one transfer run (4v3 bt, same method/variant/seed) and the aggregate
-    assert planned(downstream) == {"all": 1, "aggregate": 1, "ne_run": 2}
+    # the source run, its one transfer run (4v3 bt, same method/variant/seed), the aggregate and the analysis
+    assert planned(downstream) == {"all": 1, "aggregate": 1, "ne_run": 2, **TINY_ANALYSIS}
+    table = snakemake(tiny_study, "-n", "--cores", "2", "-f", "results/tables/table_B_11.csv", config=TINY)
+    assert planned(table) == {"analysis_table": 1}
     nothing = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY)
     assert "Nothing to be done" in nothing.stdout + nothing.stderr
+
+
+def test_tiny_study_writes_every_table_figure_and_the_claims(tiny_study):
+    from kat.analysis.catalogue import table_ids
+
+    tables = tiny_study / "results" / "tables"
+    for table_id in table_ids(["4v3"]):
+        stem = "table_" + table_id.replace(".", "_")
+        for suffix in (".csv", ".md", "_vs_thesis.csv", "_vs_thesis.md"):
+            assert (tables / f"{stem}{suffix}").stat().st_size > 0
+            assert (tables / f"{stem}{suffix}.prov.json").is_file()
+    a1 = pd.read_csv(tables / "table_A_1.csv")
+    assert set(a1["column"]) == {"4v3"} and len(a1) == 2 * 2 * 2  # variants x methods x transfers
+    versus = pd.read_csv(tables / "table_A_1_vs_thesis.csv")
+    assert {"thesis", "kat", "difference"} <= set(versus.columns) and len(versus) == 2 * 8
+    assert len(list((tiny_study / "results" / "figures").glob("figure_*.png"))) == 13
+    claims = (tiny_study / "results" / "report" / "claims.md").read_text()
+    assert "HyperNEAT evolves better keepaway teams than NEAT" in claims and "inconclusive" in claims
+
+
+def test_the_snakemake_report_collects_tables_figures_and_claims(tiny_study):
+    proc = snakemake(tiny_study, "--report", "results/report.html", config=TINY)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    html = (tiny_study / "results" / "report.html").read_text()
+    for needle in ("Table A.1", "Figure 4.3", "headline claims", "config digest"):
+        assert needle in html
+
+
+def test_provenance_of_a_table_reaches_every_run(tiny_study):
+    proc = subprocess.run([sys.executable, "-m", "kat.cli", "provenance", "results/tables/table_A_1.csv"],
+                          capture_output=True, text=True, cwd=tiny_study)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "method~neat/variant~ons/task~4v3/transfer~nt/seed~01" in proc.stdout
 
 
 def test_provenance_of_the_aggregate_lists_every_run(tiny_study):

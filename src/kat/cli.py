@@ -112,12 +112,14 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", help="write the episodes to this Parquet file")
     sim.set_defaults(func=cmd_sim)
 
+    from kat.analysis.cli import add_analyse_parser
     from kat.ne.cli import add_evolve_parser
     from kat.provenance import add_provenance_parser
 
     add_evolve_parser(sub)
     add_provenance_parser(sub)
     add_cells_parser(sub)
+    add_analyse_parser(sub)
 
     from kat.td.cli import add_td_parser
 

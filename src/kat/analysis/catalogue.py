@@ -2,20 +2,32 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from kat.analysis import claims as claims_module
 from kat.analysis.data import StudyData
-from kat.analysis.labels import THESIS_TASKS, task_table_id
+from kat.analysis.labels import THESIS_TASKS, task_label, task_table_id
 from kat.analysis.table import Table, write_table, write_text
-from kat.analysis.tables_appendix import appendix_tables
+from kat.analysis.tables_appendix import appendix_builders
 from kat.analysis.tables_chapters import CHAPTER_TABLES
 from kat.analysis.thesis import load_thesis_tables, thesis_table
 
 
-def build_tables(data: StudyData) -> list[Table]:
-    """Tables A.1, 4.5-4.9, 5.5, 5.6, B.1-B.20, C.1-C.5, D.1-D.12 (per-task ones for the tasks present)."""
-    return [build(data) for build in CHAPTER_TABLES.values()] + appendix_tables(data)
+def table_builders(data: StudyData) -> dict[str, Callable[[], Table]]:
+    """Table id -> builder of A.1, 4.5-4.9, 5.5, 5.6, B.1-B.20, C.1-C.5, D.1-D.12 (per-task ones for the
+    tasks present), so one table can be rebuilt alone."""
+    chapters = {table_id: (lambda build=build: build(data)) for table_id, build in CHAPTER_TABLES.items()}
+    return {**chapters, **appendix_builders(data)}
+
+
+def build_tables(data: StudyData, ids: list[str] | None = None) -> list[Table]:
+    """The tables ``ids`` (default: all) built from ``data``."""
+    builders = table_builders(data)
+    unknown = sorted(set(ids or ()) - set(builders))
+    if unknown:
+        raise KeyError(f"no table {unknown} for this study; tables: {', '.join(builders)}")
+    return [builders[table_id]() for table_id in (ids or builders)]
 
 
 def table_ids(tasks) -> list[str]:
@@ -34,39 +46,96 @@ def table_ids(tasks) -> list[str]:
     return ids
 
 
-def _stem(table_id: str) -> str:
+def table_stem(table_id: str) -> str:
     return "table_" + table_id.replace(".", "_")
+
+
+TABLE_SUFFIXES = (".csv", ".md", "_vs_thesis.csv", "_vs_thesis.md")
 
 
 def published(table_id: str) -> bool:
     return table_id in load_thesis_tables()["tables"]
 
 
-def table_files(tasks) -> list[str]:
-    """File names (relative to the tables directory) written for a study of these target tasks."""
-    names = []
-    for table_id in table_ids(tasks):
-        names += [f"{_stem(table_id)}.csv", f"{_stem(table_id)}.md"]
-        if published(table_id):
-            names += [f"{_stem(table_id)}_vs_thesis.csv", f"{_stem(table_id)}_vs_thesis.md"]
-    return names + ["index.md"]
+def table_files(table_id: str) -> list[str]:
+    """The file names (in the tables directory) of one table."""
+    return [table_stem(table_id) + suffix for suffix in TABLE_SUFFIXES]
+
+
+CHAPTER_DESCRIPTIONS = {
+    "A.1": "Normalised task performance (mean ± sd over runs) of every method x variant, with and without "
+    "transfer",
+    "4.5": "Behaviour-transfer performance gain (eq. 4.2) per method x variant and task",
+    "4.6": "Search efficiency: generations to the task-performance threshold, with and without transfer",
+    "4.7": "Generations to each performance level and the champion's normalised CPPN complexity",
+    "4.8": "Normalised complexity of HyperNEAT's best final genomes (with transfer)",
+    "4.9": "Mean minimum and maximum normalised complexity of HyperNEAT's final populations",
+    "5.5": "TD efficiency: episode blocks to the threshold, SARSA(λ) and Q(λ), with and without transfer",
+    "5.6": "TD jump-start benefit of transfer (eq. 5.4)",
+}
+
+
+def describe_table(table_id: str) -> str:
+    """A one-line description of a table from its id alone (for report captions before any data exist)."""
+    if table_id in CHAPTER_DESCRIPTIONS:
+        return CHAPTER_DESCRIPTIONS[table_id]
+    prefix, rest = table_id.split(".", 1)
+    number = int(rest.split("-")[0])
+    own_task = rest.split("-", 1)[1] if "-" in rest else None
+    if prefix in ("B", "C"):
+        task = own_task or THESIS_TASKS[(number - 1) % 5]
+        if prefix == "C":
+            return f"Mann-Whitney p-values of normalised complexity in {task_label(task)}, with transfer"
+        measure = "efficiency" if number <= 10 else "task performance"
+        pairing = (
+            "between the method x variant combinations, with transfer"
+            if (number - 1) % 10 < 5
+            else "with transfer (rows) against without (columns)"
+        )
+        return f"Mann-Whitney p-values of {measure} in {task_label(task)}, {pairing}"
+    if number in (1, 12):
+        measure = "task performance" if number == 1 else "efficiency"
+        return f"Cohen's d of {measure} between variants, per method and task (with transfer)"
+    task = own_task or THESIS_TASKS[(number - 2) % 5]
+    measure = "task performance" if number <= 6 else "efficiency"
+    return f"Cohen's d of {measure} in {task_label(task)}, with transfer (rows) against without (columns)"
+
+
+def write_table_files(data: StudyData, table_id: str, out_dir: str | Path) -> list[Path]:
+    """Build one table and write its four files."""
+    (table,) = build_tables(data, [table_id])
+    return write_table(table, out_dir, thesis_table(table_id) if published(table_id) else None)
+
+
+def write_index(ids: list[str], out_dir: str | Path) -> Path:
+    """``index.md``: every table with links to its files."""
+    lines = [
+        "# Tables",
+        "",
+        "| table | description | this study | vs thesis | data |",
+        "|---|---|---|---|---|",
+    ]
+    for table_id in ids:
+        stem = table_stem(table_id)
+        versus = f"[side by side]({stem}_vs_thesis.md)" if published(table_id) else "not published"
+        lines.append(
+            f"| {table_id} | {describe_table(table_id)} | [{stem}.md]({stem}.md) | {versus} | "
+            f"[{stem}.csv]({stem}.csv) |"
+        )
+    return write_text(Path(out_dir) / "index.md", "\n".join(lines) + "\n")
 
 
 def write_tables(data: StudyData, out_dir: str | Path) -> list[Path]:
-    """Write every table (and its side-by-side with the thesis where published) plus an index."""
-    out = Path(out_dir)
-    written, index = [], ["# Tables", "", "| table | title | vs thesis |", "|---|---|---|"]
+    """Write every table (with its side-by-side against the thesis) and the index."""
+    written = []
     for table in build_tables(data):
-        thesis = thesis_table(table.id) if published(table.id) else None
-        written += write_table(table, out, thesis)
-        link = f"[{table.id}]({table.stem}.md)"
-        versus = f"[side by side]({table.stem}_vs_thesis.md)" if thesis is not None else "not published"
-        index.append(f"| {link} | {table.title} | {versus} |")
-    written.append(write_text(out / "index.md", "\n".join(index) + "\n"))
+        written += write_table(table, out_dir, thesis_table(table.id) if published(table.id) else None)
+    written.append(write_index(table_ids(data.tasks), out_dir))
     return written
 
 
 def write_claims(
     data: StudyData, markdown_path: str | Path, csv_path: str | Path | None = None, context: str = ""
 ) -> list[Path]:
+    """Evaluate every headline claim on ``data`` and write the report (and its evidence CSV)."""
     return claims_module.write_claims(claims_module.evaluate_claims(data), markdown_path, csv_path, context)

@@ -69,7 +69,7 @@ def verdict_of(evidence: pd.DataFrame) -> tuple[str, str]:
     d = tested["d"].abs().replace(np.inf, np.nan).dropna()
     text = (
         f"{s_for} of {n} comparisons significant in the claimed direction, {s_against} against; "
-        f"{agree} of {n} point the claimed way; median |d| {d.median():.2f}"
+        f"{agree} of {n} point the claimed way; median effect size d = {d.median():.2f}"
         if len(d)
         else f"{s_for} of {n} significant for, {s_against} against"
     )
@@ -245,6 +245,12 @@ def _gain_claim(data: StudyData, perf: pd.DataFrame) -> Claim:
         f"median gain {mid:.2f}% over {len(gains)} method x variant x task cells (range "
         f"{min(gains):.2f}% to {max(gains):.2f}%); {inside} of {len(gains)} within {lo:g}-{hi:g}%"
     )
+    if not (evidence["min_p"] < ALPHA).any():
+        # Means of so few runs per cell are too noisy to place a gain inside a 7-point band.
+        summary += (
+            f"; with {int(evidence['n_a'].max())} runs per sample no BT vs NBT difference can be significant"
+        )
+        return Claim("gain_4_to_11", statement, "Table 4.5", INCONCLUSIVE, summary, evidence)
     verdict = REPRODUCED if lo <= mid <= hi else NOT_REPRODUCED
     return Claim("gain_4_to_11", statement, "Table 4.5", verdict, summary, evidence)
 

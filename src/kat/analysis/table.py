@@ -195,21 +195,21 @@ def side_by_side_markdown(table: Table, compared: pd.DataFrame, notes: list[str]
 
 
 def write_table(table: Table, out_dir: str | Path, thesis: pd.DataFrame | None = None) -> list[Path]:
-    """Write ``<stem>.csv`` and ``<stem>.md`` (and ``<stem>_vs_thesis.csv/.md`` when the thesis
-    published the table) atomically; returns the paths written."""
+    """Write ``<stem>.csv``, ``<stem>.md`` and the side-by-side ``<stem>_vs_thesis.csv/.md`` (which
+    says so when the thesis published no such table) atomically; returns the paths written."""
     out = Path(out_dir)
-    written = [
-        write_text(out / f"{table.stem}.csv", table.long.to_csv(index=False)),
-        write_text(out / f"{table.stem}.md", table.markdown()),
-    ]
     if thesis is not None:
         compared = side_by_side(table, thesis)
-        notes = list(thesis.attrs.get("notes") or [])
-        written += [
-            write_text(out / f"{table.stem}_vs_thesis.csv", compared.to_csv(index=False)),
-            write_text(out / f"{table.stem}_vs_thesis.md", side_by_side_markdown(table, compared, notes)),
-        ]
-    return written
+        markdown = side_by_side_markdown(table, compared, list(thesis.attrs.get("notes") or []))
+    else:
+        compared = pd.DataFrame(columns=["row", "column", "field", "thesis", "kat"])
+        markdown = f"## Table {table.id}: {table.title}\n\nThe thesis publishes no such table.\n"
+    return [
+        write_text(out / f"{table.stem}.csv", table.long.to_csv(index=False)),
+        write_text(out / f"{table.stem}.md", table.markdown()),
+        write_text(out / f"{table.stem}_vs_thesis.csv", compared.to_csv(index=False)),
+        write_text(out / f"{table.stem}_vs_thesis.md", markdown),
+    ]
 
 
 def write_text(path: Path, text: str) -> Path:

@@ -154,17 +154,49 @@ def _transfer_d_table(data: StudyData, samples: Samples, measure: str, task: str
     )
 
 
+def appendix_builders(data: StudyData) -> dict[str, Callable[[], Table]]:
+    """Table id -> builder for B.1-B.20, C.1-C.5, D.1-D.12 (per-task tables for the tasks present);
+    each measure's samples are computed once, on first use."""
+    cache: dict[str, Samples] = {}
+
+    def samples(measure: str) -> Samples:
+        if measure not in cache:
+            cache[measure] = measure_samples(data, measure)
+        return cache[measure]
+
+    def p_table(measure: str, prefix: str, first: int, cross: bool):
+        return {
+            task_table_id(prefix, first, t): (
+                lambda t=t: _p_table(
+                    data, samples(measure), measure, t, cross, task_table_id(prefix, first, t)
+                )
+            )
+            for t in data.tasks
+        }
+
+    def d_table(measure: str, first: int):
+        return {
+            task_table_id("D", first, t): (
+                lambda t=t: _transfer_d_table(
+                    data, samples(measure), measure, t, task_table_id("D", first, t)
+                )
+            )
+            for t in data.tasks
+        }
+
+    return {
+        **p_table("efficiency", "B", 1, False),
+        **p_table("efficiency", "B", 6, True),
+        **p_table("performance", "B", 11, False),
+        **p_table("performance", "B", 16, True),
+        **p_table("complexity", "C", 1, False),
+        "D.1": lambda: _pairs_table(data, samples("performance"), "performance", "D.1"),
+        **d_table("performance", 2),
+        **d_table("efficiency", 7),
+        "D.12": lambda: _pairs_table(data, samples("efficiency"), "efficiency", "D.12"),
+    }
+
+
 def appendix_tables(data: StudyData) -> list[Table]:
     """B.1-B.20, C.1-C.5, D.1-D.12 for the target tasks present."""
-    samples = {measure: measure_samples(data, measure) for measure in MEASURES}
-    eff, perf, cx = samples["efficiency"], samples["performance"], samples["complexity"]
-    tables = [_p_table(data, eff, "efficiency", t, False, task_table_id("B", 1, t)) for t in data.tasks]
-    tables += [_p_table(data, eff, "efficiency", t, True, task_table_id("B", 6, t)) for t in data.tasks]
-    tables += [_p_table(data, perf, "performance", t, False, task_table_id("B", 11, t)) for t in data.tasks]
-    tables += [_p_table(data, perf, "performance", t, True, task_table_id("B", 16, t)) for t in data.tasks]
-    tables += [_p_table(data, cx, "complexity", t, False, task_table_id("C", 1, t)) for t in data.tasks]
-    tables.append(_pairs_table(data, perf, "performance", "D.1"))
-    tables += [_transfer_d_table(data, perf, "performance", t, task_table_id("D", 2, t)) for t in data.tasks]
-    tables += [_transfer_d_table(data, eff, "efficiency", t, task_table_id("D", 7, t)) for t in data.tasks]
-    tables.append(_pairs_table(data, eff, "efficiency", "D.12"))
-    return tables
+    return [build() for build in appendix_builders(data).values()]

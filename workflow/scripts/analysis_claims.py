@@ -1,0 +1,20 @@
+"""Snakemake adapter: the claims report (logic in kat.analysis.claims)."""
+
+import time
+from pathlib import Path
+
+from kat.analysis.catalogue import write_claims
+from kat.analysis.data import StudyData
+from kat.provenance import record_outputs
+
+sm = snakemake  # noqa: F821
+start = time.time()
+data = StudyData.load(Path(sm.input.runs_parquet).parent)
+prov = sm.params.provenance
+context = (f"Computed from `{Path(sm.input.runs_parquet).parent}` ({sm.params.seeds} runs per cell), kat "
+           f"commit {prov['commit']}{' (uncommitted changes)' if prov['dirty'] else ''}, config digest "
+           f"{prov['config_digest']}.")
+written = write_claims(data, sm.output.md, sm.output.csv, context)
+study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
+record_outputs(list(sm.output), sm.rule, {}, study_config, list(sm.input), start, time.time())
+Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))

@@ -1,0 +1,20 @@
+"""Snakemake adapter: one figure as PNG and SVG (logic in kat.analysis.figures)."""
+
+import time
+from pathlib import Path
+
+from kat.analysis.data import StudyData
+from kat.analysis.figures import write_figures
+from kat.provenance import record_outputs
+
+sm = snakemake  # noqa: F821
+start = time.time()
+data = StudyData.load(Path(sm.input.runs_parquet).parent)
+written = write_figures(data, Path(sm.output.png).parent, ids=[sm.params.figure_id])
+missing = [p for p in sm.output if Path(p) not in {Path(w) for w in written}]
+if missing:
+    raise RuntimeError(f"figure {sm.params.figure_id} has no data to draw; expected {missing}")
+study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
+record_outputs(list(sm.output), sm.rule, {"figure": sm.params.figure_id}, study_config, list(sm.input), start,
+               time.time())
+Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))

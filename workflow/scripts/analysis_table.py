@@ -1,0 +1,17 @@
+"""Snakemake adapter: one thesis table and its side-by-side (logic in kat.analysis.catalogue)."""
+
+import time
+from pathlib import Path
+
+from kat.analysis.catalogue import write_table_files
+from kat.analysis.data import StudyData
+from kat.provenance import record_outputs
+
+sm = snakemake  # noqa: F821
+start = time.time()
+data = StudyData.load(Path(sm.input.runs_parquet).parent)
+written = write_table_files(data, sm.params.table_id, Path(sm.output.csv).parent)
+study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
+record_outputs(list(sm.output), sm.rule, {"table": sm.params.table_id}, study_config, list(sm.input), start,
+               time.time())
+Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))
