@@ -3,7 +3,8 @@
 A claim is a set of two-sample comparisons with a claimed direction. Verdict rules (docs/analysis.md):
 ``reproduced`` when at least half of the comparisons are significant (p < 0.05) in the claimed direction
 and at most a tenth are significant against it; ``not reproduced`` when significant comparisons against
-the claim are at least as many as those for it (and there is at least one); otherwise ``inconclusive``,
+the claim are at least a tenth of all and at least as many as those for it (and there is at least one,
+so one chance result among many does not refute a claim); otherwise ``inconclusive``,
 which is also the verdict when no comparison could reach p < 0.05 at these sample sizes.
 """
 
@@ -80,7 +81,7 @@ def verdict_of(evidence: pd.DataFrame) -> tuple[str, str]:
         )
     if s_for >= n / 2 and s_against <= n / 10:
         return REPRODUCED, text
-    if s_against >= max(1, s_for):
+    if s_against >= max(1, s_for, n / 10):
         return NOT_REPRODUCED, text
     return INCONCLUSIVE, text
 

@@ -57,17 +57,28 @@ def min_p_value(n_a: int, n_b: int) -> float:
     return min(1.0, 2.0 / math.comb(n_a + n_b, n_a))
 
 
+# Up to this many distinct splits of the pooled sample, tied samples get the exact permutation p-value
+# (7 + 7 runs: 3,432 splits, ~0.05 s); beyond it the normal approximation is used.
+EXACT_SPLITS = 5000
+
+
 def mann_whitney(a, b) -> tuple[float, float]:
-    """(U of ``a``, two-sided p) of the Mann-Whitney U test, as scipy computes it (exact for small
-    untied samples, normal approximation with tie correction otherwise). Non-finite values are
-    dropped; an empty sample gives NaN; samples whose values are all one tie give p = 1."""
+    """(U of ``a``, two-sided p) of the Mann-Whitney U test. Untied samples use scipy's default (exact
+    for small samples, normal approximation otherwise); tied samples use the exact permutation
+    distribution while there are at most ``EXACT_SPLITS`` splits, else the tie-corrected normal
+    approximation, never reported below the smallest p the sample sizes allow. Non-finite values are
+    dropped; an empty sample gives NaN; samples that are all one tied value give p = 1."""
     a, b = _clean(a), _clean(b)
     if len(a) == 0 or len(b) == 0:
         return math.nan, math.nan
-    if np.all(np.concatenate([a, b]) == a[0]):
+    pooled = np.concatenate([a, b])
+    if np.all(pooled == a[0]):
         return len(a) * len(b) / 2.0, 1.0
-    result = stats.mannwhitneyu(a, b, alternative="two-sided")
-    return float(result.statistic), float(result.pvalue)
+    method = "auto"
+    if len(np.unique(pooled)) < len(pooled) and math.comb(len(pooled), len(a)) <= EXACT_SPLITS:
+        method = stats.PermutationMethod(n_resamples=np.inf)
+    result = stats.mannwhitneyu(a, b, alternative="two-sided", method=method)
+    return float(result.statistic), float(max(result.pvalue, min_p_value(len(a), len(b))))
 
 
 def cohens_d(a, b) -> float:

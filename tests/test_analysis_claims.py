@@ -1,0 +1,278 @@
+"""kat.analysis.claims: verdicts follow the data (synthetic studies with each effect present, reversed
+or absent), the verdict rules on hand-built evidence, and the report files."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats as sps
+
+from kat.analysis import catalogue, claims
+from kat.analysis.claims import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, evaluate_claims, verdict_of
+from kat.analysis.data import VARIANTS, StudyData
+from kat.analysis.synthetic import Effects, synthetic_study
+
+TASKS = ("4v3", "5v3", "6v5")
+CLAIM_IDS = [
+    "hyperneat_beats_neat",
+    "transfer_effectiveness",
+    "transfer_efficiency",
+    "ons_best",
+    "gns_ogn_worst",
+    "ns_ons_simplest",
+    "gns_most_complex",
+    "gain_4_to_11",
+    "sarsa_beats_q",
+    "ne_beats_td",
+    "harder_tasks_lower",
+]
+TEST_BASED = [c for c in CLAIM_IDS if c != "gain_4_to_11"]  # gain_4_to_11 is judged on the median gain
+NO_EFFECT = Effects(
+    method={"neat": 0.0, "hyperneat": 0.0},
+    variant=dict.fromkeys(VARIANTS, 0.0),
+    transfer=0.0,
+    task_drop=0.0,
+    complexity=dict.fromkeys(VARIANTS, 50.0),
+    td={"sarsa": 0.40, "q": 0.40},  # the NE base level
+    td_transfer=0.0,
+)
+
+
+def _study(effects: Effects | None = None, seeds: int = 6, **kwargs) -> StudyData:
+    return synthetic_study(effects, seeds=seeds, tasks=TASKS, generations=6, population=4, **kwargs)
+
+
+def _verdicts(data: StudyData) -> dict[str, str]:
+    return {c.id: c.verdict for c in evaluate_claims(data)}
+
+
+@pytest.fixture(scope="module")
+def default_claims():
+    return evaluate_claims(_study())
+
+
+# ---- verdicts follow the data ----
+
+
+def test_every_claim_is_reproduced_when_its_effect_is_there(default_claims):
+    assert [c.id for c in default_claims] == CLAIM_IDS
+    verdicts = {c.id: c.verdict for c in default_claims}
+    assert verdicts == dict.fromkeys(CLAIM_IDS, REPRODUCED)
+
+
+@pytest.mark.parametrize(
+    ("effects", "reversed_claims"),
+    [
+        pytest.param(Effects(method={"neat": 0.15, "hyperneat": 0.0}), {"hyperneat_beats_neat"}, id="method"),
+        pytest.param(Effects(transfer=-0.04), {"transfer_effectiveness", "gain_4_to_11"}, id="transfer"),
+        pytest.param(
+            Effects(complexity={"os": 60.0, "ns": 80.0, "ons": 85.0, "gns": 20.0, "ogn": 70.0}),
+            {"gns_most_complex", "ns_ons_simplest"},
+            id="complexity",
+        ),
+        pytest.param(Effects(td={"sarsa": 0.30, "q": 0.36}), {"sarsa_beats_q"}, id="td"),
+        pytest.param(Effects(transfer=0.15), {"gain_4_to_11"}, id="gain"),
+        pytest.param(Effects(task_drop=-0.05), {"harder_tasks_lower"}, id="task_drop"),
+        pytest.param(
+            Effects(variant={"os": 0.0, "ns": 0.03, "ons": -0.08, "gns": 0.08, "ogn": 0.06}),
+            {"ons_best", "gns_ogn_worst"},
+            id="variant",
+        ),
+        pytest.param(Effects(td={"sarsa": 0.90, "q": 0.85}), {"ne_beats_td"}, id="td_above_ne"),
+    ],
+)
+def test_a_reversed_effect_is_not_reproduced(effects, reversed_claims):
+    verdicts = _verdicts(_study(effects))
+    for claim_id in reversed_claims:
+        assert verdicts[claim_id] == NOT_REPRODUCED, (claim_id, verdicts[claim_id])
+
+
+def test_reversed_effect_evidence_contradicts_with_scipys_p():
+    data = _study(Effects(method={"neat": 0.15, "hyperneat": 0.0}))
+    claim = next(c for c in evaluate_claims(data) if c.id == "hyperneat_beats_neat")
+    assert len(claim.evidence) == len(VARIANTS) * len(TASKS) * 2
+    assert claim.evidence["contradicts"].all() and not claim.evidence["supports"].any()
+    row = claim.evidence.set_index("comparison").loc["ONS 4vs3 nt: HyperNEAT vs NEAT"]
+    runs = data.runs[(data.runs.variant == "ons") & (data.runs.task == "4v3") & (data.runs.transfer == "nt")]
+    hyper = runs[runs.method == "hyperneat"]["final_max_performance"]
+    neat = runs[runs.method == "neat"]["final_max_performance"]
+    assert row["p"] == pytest.approx(sps.mannwhitneyu(hyper, neat, alternative="two-sided").pvalue)
+    assert row["mean_a"] == pytest.approx(hyper.mean()) and row["mean_b"] == pytest.approx(neat.mean())
+    assert row["d"] < 0
+
+
+def test_slower_transfer_is_not_reproduced():
+    # The generator always starts transfer runs near their final level, so no Effects value makes them
+    # slower; swapping the transfer labels does: the threshold then comes from the (better) former
+    # transfer runs, which the former no-transfer runs mostly never reach.
+    # 10 runs per sample: with censored runs tied at the budget, 6 are too few for the exact test
+    data = _study(seeds=10)
+    swap = {"bt": "nt", "nt": "bt", "source": "source"}
+
+    def relabel(frame):
+        return frame.assign(transfer=frame["transfer"].map(swap))
+
+    swapped = StudyData(*(relabel(f) for f in (data.runs, data.ne_progress, data.ne_final, data.td_progress)))
+    verdicts = _verdicts(swapped)
+    assert verdicts["transfer_efficiency"] == NOT_REPRODUCED
+    assert verdicts["transfer_effectiveness"] == NOT_REPRODUCED
+
+
+def test_two_runs_per_sample_leave_every_test_inconclusive():
+    result = evaluate_claims(_study(seeds=2))
+    for claim in result:
+        if claim.id in TEST_BASED:
+            assert claim.verdict == INCONCLUSIVE, claim.id
+            assert "no test can reach p < 0.05" in claim.summary, claim.id
+            assert claim.evidence["min_p"].to_numpy() == pytest.approx(np.full(len(claim.evidence), 1 / 3))
+
+
+def test_no_effect_reproduces_nothing():
+    verdicts = _verdicts(_study(NO_EFFECT))
+    # transfer_efficiency is left out: the generator starts every transfer run near its final level, so
+    # transfer runs are faster even when transfer adds nothing to the final performance.
+    for claim_id in CLAIM_IDS:
+        if claim_id != "transfer_efficiency":
+            assert verdicts[claim_id] != REPRODUCED, claim_id
+
+
+def test_gain_claim_verdict_follows_the_median_gain():
+    claim = next(
+        c for c in evaluate_claims(_study(replace(Effects(), transfer=0.0))) if c.id == "gain_4_to_11"
+    )
+    assert claim.verdict == NOT_REPRODUCED
+    assert "median gain" in claim.summary
+    assert len(claim.evidence) == 2 * len(VARIANTS) * len(TASKS)
+
+
+def test_claims_without_data_are_inconclusive():
+    data = synthetic_study(seeds=3, tasks=("4v3",), variants=("os", "ons"), algorithms=("q",))
+    verdicts = _verdicts(data)
+    # no GNS/OGN runs, one task, no SARSA: nothing to compare
+    for claim_id in ("gns_ogn_worst", "gns_most_complex", "sarsa_beats_q", "harder_tasks_lower"):
+        assert verdicts[claim_id] == INCONCLUSIVE, claim_id
+
+
+# ---- the verdict rules ----
+
+
+def _evidence(n: int, supports: int = 0, contradicts: int = 0, min_p: float = 0.01, untested: int = 0):
+    """``n`` tested comparisons (the first ``supports`` significant for, the next ``contradicts``
+    significant against, the rest not significant) plus ``untested`` rows with no p."""
+    rows = []
+    for i in range(n + untested):
+        tested = i < n
+        is_for = tested and i < supports
+        is_against = tested and supports <= i < supports + contradicts
+        rows.append(
+            {
+                "comparison": f"c{i}",
+                "n_a": 6,
+                "n_b": 6,
+                "mean_a": 1.0,
+                "mean_b": 0.0,
+                "p": (0.01 if (is_for or is_against) else 0.5) if tested else np.nan,
+                "d": 1.0,
+                "min_p": min_p,
+                "significant": is_for or is_against,
+                "supports": is_for,
+                "contradicts": is_against,
+                "agrees_in_direction": not is_against,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize(
+    ("n", "supports", "contradicts", "expected"),
+    [
+        (4, 2, 0, REPRODUCED),  # exactly half supporting
+        (4, 1, 0, INCONCLUSIVE),  # under half
+        (5, 2, 0, INCONCLUSIVE),  # 2 < 5 / 2
+        (5, 3, 0, REPRODUCED),
+        (10, 5, 1, REPRODUCED),  # exactly a tenth contradicting
+        (9, 5, 1, INCONCLUSIVE),  # more than a tenth against, fewer against than for
+        (10, 5, 2, INCONCLUSIVE),
+        (20, 10, 2, REPRODUCED),
+        (10, 0, 1, NOT_REPRODUCED),  # one significant against, none for
+        (10, 1, 1, NOT_REPRODUCED),  # as many against as for
+        (10, 2, 3, NOT_REPRODUCED),
+        (10, 3, 2, INCONCLUSIVE),
+        (10, 0, 0, INCONCLUSIVE),
+        (1, 1, 0, REPRODUCED),
+    ],
+)
+def test_verdict_rules(n, supports, contradicts, expected):
+    verdict, summary = verdict_of(_evidence(n, supports, contradicts))
+    assert verdict == expected
+    assert summary.startswith(
+        f"{supports} of {n} comparisons significant in the claimed direction, {contradicts}"
+    )
+
+
+def test_verdict_ignores_comparisons_without_a_p_value():
+    # 1 of the 2 tested comparisons supports (half); the 3 with no data do not count
+    assert verdict_of(_evidence(2, supports=1, untested=3))[0] == REPRODUCED
+    verdict, summary = verdict_of(_evidence(0, untested=3))
+    assert verdict == INCONCLUSIVE and "no comparison has data" in summary
+    assert verdict_of(_evidence(0))[0] == INCONCLUSIVE
+
+
+def test_verdict_is_inconclusive_when_no_test_can_reach_significance():
+    verdict, summary = verdict_of(_evidence(4, supports=4, min_p=1 / 3))
+    assert verdict == INCONCLUSIVE
+    assert "with 6 runs per sample no test can reach p < 0.05" in summary
+    # one comparison that could reach it is enough to judge
+    evidence = _evidence(4, supports=4, min_p=1 / 3)
+    evidence.loc[0, "min_p"] = 0.01
+    assert verdict_of(evidence)[0] == REPRODUCED
+
+
+# ---- the report ----
+
+
+def test_claims_markdown_lists_every_claim_and_verdict(default_claims):
+    text = claims.claims_markdown(default_claims, context="Synthetic study, 6 seeds.")
+    assert text.startswith("# ")
+    assert "Synthetic study, 6 seeds." in text
+    for claim in default_claims:
+        assert f"| {claim.statement} | **{claim.verdict}** | {claim.summary} | {claim.source} |" in text
+        assert f"## {claim.statement}" in text
+        assert f"Verdict: **{claim.verdict}**" in text
+    first = default_claims[0].evidence.iloc[0]
+    assert f"| {first['comparison']} | 6/6 |" in text
+    assert text.count("✓") == sum(int(c.evidence["supports"].sum()) for c in default_claims)
+
+
+def test_write_claims_files_and_rerun(tmp_path):
+    md, csv = tmp_path / "claims.md", tmp_path / "claims.csv"
+    written = catalogue.write_claims(_study(), md, csv, context="ctx")
+    assert written == [md, csv]
+    assert {p.name for p in tmp_path.iterdir()} == {"claims.md", "claims.csv"}  # no temporary left
+    evidence = pd.read_csv(csv)
+    result = evaluate_claims(_study())
+    assert len(evidence) == sum(len(c.evidence) for c in result)
+    assert set(evidence["claim"]) == set(CLAIM_IDS)
+    assert {"comparison", "p", "d", "supports", "contradicts", "verdict"} <= set(evidence.columns)
+    assert dict(evidence.groupby("claim")["verdict"].first()) == {c.id: c.verdict for c in result}
+    before = md.read_bytes(), csv.read_bytes()
+    claims.write_claims(result, md, csv, context="ctx")
+    assert (md.read_bytes(), csv.read_bytes()) == before
+    assert claims.write_claims(result, tmp_path / "only.md") == [tmp_path / "only.md"]
+
+
+def test_write_claims_is_atomic(tmp_path, monkeypatch, default_claims):
+    md = tmp_path / "claims.md"
+    md.write_text("previous report\n")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("rendering failed")
+
+    monkeypatch.setattr(claims, "claims_markdown", broken)
+    with pytest.raises(RuntimeError):
+        claims.write_claims(default_claims, md)
+    assert md.read_text() == "previous report\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["claims.md"]
