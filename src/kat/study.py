@@ -53,6 +53,11 @@ class Study:
     @classmethod
     def from_config(cls, config: dict) -> Study:
         """Validate the configuration; every problem is reported before any job starts."""
+        from kat.validation import validate_config
+
+        # ConfigError (a ValueError) listing every problem: key, value, allowed (the Snakefile checks the
+        # whole configuration; a study needs only its study section)
+        validate_config(config, complete=False)
         study = dict(config.get("study") or {})
         source = Task.parse(study.get("source_task", "3v2"))
         targets = tuple(Task.parse(t).name for t in study.get("target_tasks", []))
@@ -147,10 +152,13 @@ def cell_paths(study: Study, results: str | Path = "results") -> list[tuple[str,
 
 def run_ne_cell(
     study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None,
-    provenance: dict | None = None,
+    provenance: dict | None = None, checkpoint_every: int = 0,
 ) -> dict[str, Path]:
-    """Run one NE cell and write its artifacts; ``source_dir`` holds the source run of a ``bt`` cell."""
-    from kat.ne.run import RunSpec, evolve, load_population, write_run
+    """Run one NE cell and write its artifacts; ``source_dir`` holds the source run of a ``bt`` cell.
+    With ``checkpoint_every`` > 0 the run checkpoints to ``out_dir/checkpoint.pkl`` every that many
+    generations, resumes from it after an interruption, and removes it once the artifacts exist."""
+    from kat.checkpoint import Checkpoint
+    from kat.ne.run import CHECKPOINT_FILE, RunSpec, evolve, load_population, write_run
 
     study.check_ne_cell(cell["method"], cell["variant"], cell["task"], cell["transfer"])
     if (cell["transfer"] == "bt") != (source_dir is not None):
@@ -165,12 +173,16 @@ def run_ne_cell(
         study.ne,
         study.sim,
     )
-    return write_run(evolve(spec, initial, progress=progress), out_dir, provenance)
+    checkpoint = Checkpoint(Path(out_dir) / CHECKPOINT_FILE, checkpoint_every) if checkpoint_every else None
+    paths = write_run(evolve(spec, initial, progress=progress, checkpoint=checkpoint), out_dir, provenance)
+    if checkpoint is not None:
+        checkpoint.clear()
+    return paths
 
 
 def run_td_cell(
     study: Study, cell: dict, out_dir: str | Path, source_dir: str | Path | None = None, progress=None,
-    provenance: dict | None = None,
+    provenance: dict | None = None, checkpoint_every: int = 0,
 ) -> None:
     """Run one TD cell (4500/15000 episodes at thesis scale) and write its artifacts."""
     from kat.td.run import TDRunSpec, Transfer, load_run, run_td
@@ -182,4 +194,4 @@ def run_td_cell(
     spec = TDRunSpec(
         cell["task"], int(cell["seed"]), config, study.td_episodes(cell["transfer"]), study.sim, transfer
     )
-    run_td(spec, out_dir, progress=progress, provenance=provenance)
+    run_td(spec, out_dir, progress=progress, provenance=provenance, checkpoint_every=checkpoint_every)

@@ -11,12 +11,14 @@ sm = snakemake  # noqa: F821
 cell = {k: sm.wildcards[k] for k in ("method", "variant", "task", "transfer", "seed")}
 source = Path(sm.input.source).parent if sm.input.source else None
 start = time.time()
+# an interrupted run resumes from its checkpoint (not an output: Snakemake leaves it in place)
+every = int((sm.config.get("checkpoints") or {}).get("ne_every", 5))
 # the stable part also goes into the run's Parquet metadata; the sidecars add hashes, times, host
 stable = stable_record(sm.rule, cell, dict(sm.params.study), list(sm.input))
 with open(sm.log[0], "w") as log:
     sys.stderr = log
     run_ne_cell(Study.from_config(sm.config), cell, Path(sm.output.generations_parquet).parent, source,
-                progress=log, provenance=stable)
+                progress=log, provenance=stable, checkpoint_every=every)
 end = time.time()
 for output in sm.output:
     write_sidecar(output, stable, start, end)

@@ -8,9 +8,11 @@ controls species and pruning, and carries populations between tasks.
 from __future__ import annotations
 
 import copy
+import hashlib
 import itertools
 import json
 import pickle
+import random
 import sys
 import time
 from dataclasses import dataclass, field
@@ -23,6 +25,7 @@ import pandas as pd
 from neat.innovation import InnovationTracker
 
 import kat
+from kat.checkpoint import Checkpoint, fingerprint
 from kat.io import atomic_path, write_parquet
 from kat.ne.complexity import complexity
 from kat.ne.controllers import neat_io, neat_policy
@@ -170,15 +173,71 @@ def _population(spec: RunSpec, config, initial: SavedPopulation | None) -> neat.
     return population
 
 
+# The id counters neat-python keeps as itertools.count objects; pickling them (neat's __getstate__)
+# consumes a value from the live counter, so checkpoints save and restore them as plain integers.
+_COUNTERS = (
+    ("config", "genome_config", "node_indexer"),
+    ("species", "indexer"),
+    ("reproduction", "genome_indexer"),
+)
+
+
+def _counter_owner(population, path: tuple[str, ...]):
+    owner = population
+    for name in path[:-1]:
+        owner = getattr(owner, name)
+    return owner, path[-1]
+
+
+def _save_state(checkpoint: Checkpoint, key: str, population, kat_state: dict) -> None:
+    """Checkpoint ``population`` and kat's own state without disturbing the live run."""
+    counters, owners = {}, []
+    for path in _COUNTERS:
+        owner, name = _counter_owner(population, path)
+        counter = getattr(owner, name)
+        value = None if counter is None else next(counter)
+        counters[".".join(path)] = value
+        owners.append((owner, name, value))
+        setattr(owner, name, None)
+    try:
+        checkpoint.save(key, {"population": population, "kat": kat_state, "counters": counters,
+                              "random": random.getstate()})
+    finally:
+        for owner, name, value in owners:
+            setattr(owner, name, None if value is None else itertools.count(value))
+
+
+def _restore_state(saved: dict):
+    population = saved["population"]
+    for path in _COUNTERS:
+        owner, name = _counter_owner(population, path)
+        value = saved["counters"][".".join(path)]
+        setattr(owner, name, None if value is None else itertools.count(value))
+    random.setstate(saved["random"])
+    return population, saved["kat"]
+
+
+def run_key(spec: RunSpec, initial: SavedPopulation | None) -> str:
+    """What a checkpoint must belong to: the spec, the initial population and the kat source."""
+    from kat._numba_cache import source_hash
+
+    start = pickle.dumps(initial, protocol=4) if initial is not None else b""
+    return fingerprint(spec.to_dict(), source_hash(), hashlib.sha256(start).hexdigest())
+
+
 def evolve(
-    spec: RunSpec, initial: SavedPopulation | None = None, progress: TextIO | None = sys.stderr
+    spec: RunSpec,
+    initial: SavedPopulation | None = None,
+    progress: TextIO | None = sys.stderr,
+    checkpoint: Checkpoint | None = None,
 ) -> RunResult:
-    """Run neuro-evolution; ``initial`` (a source run's final population) makes it a transfer run."""
+    """Run neuro-evolution; ``initial`` (a source run's final population) makes it a transfer run.
+    With ``checkpoint``, the run's full state is saved every ``checkpoint.every`` generations and an
+    existing checkpoint of the same run is resumed; the result is the same either way."""
     settings = spec.settings
     task = Task.parse(spec.task)
     config = make_config(settings, genome_config_section(spec.method, settings, task))
     population = _population(spec, config, initial)
-    to_policy = controller(spec.method, settings, task, config.genome_config)
     archive = None
     if spec.variant != "os":
         archive = NoveltyArchive(
@@ -191,6 +250,18 @@ def evolve(
     control = SpeciesControl(settings, config)
     rows, timing_rows = [], []
     state = {"generation": 0, "last": None, "best": None}
+    key = run_key(spec, initial) if checkpoint is not None else ""
+    saved = checkpoint.load(key) if checkpoint is not None else None
+    if saved is not None:
+        population, kat_state = _restore_state(saved)
+        config = population.config
+        archive, control, rows, timing_rows, state = (
+            kat_state[k] for k in ("archive", "control", "rows", "timing_rows", "state")
+        )
+        if progress is not None:
+            print(f"[{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}] resuming after generation "
+                  f"{state['generation']} from {checkpoint.path}", file=progress, flush=True)
+    to_policy = controller(spec.method, settings, task, config.genome_config)
 
     def evaluate_generation(genome_items, config_) -> None:
         start = time.perf_counter()
@@ -205,7 +276,15 @@ def evolve(
             g,
             spec.workers,
         )
-        objective = ev.hold_seconds
+        objective = np.asarray(ev.hold_seconds, dtype=np.float64)
+        nonfinite = int((~np.isfinite(objective)).sum())
+        if nonfinite:
+            # The simulator cannot produce these; if it ever does, score them as the worst hold and say so
+            # (the count is in generations.parquet) rather than let NaN steer selection.
+            objective = np.where(np.isfinite(objective), objective, 0.0)
+            if progress is not None:
+                print(f"[{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}] generation {g + 1}: "
+                      f"{nonfinite} non-finite objectives counted as 0 s", file=progress, flush=True)
         behaviours = behaviour_vectors(ev.passes, ev.dispersion, ev.ball_centre, bounds)
         scores, stats = selection_scores(
             spec.variant,
@@ -249,12 +328,13 @@ def evolve(
                 "champion_connections": connections,
                 "champion_complexity": nodes + connections,
                 "champion_hidden": hidden,
+                "nonfinite_objectives": nonfinite,
                 "mean_complexity": float(
                     np.mean([sum(complexity(x, config_.genome_config)[:2]) for x in genomes])
                 ),
             }
         )
-        state["last"] = (genomes, ev, scores, behaviours)
+        state["last"] = (genomes, ev, scores, behaviours, objective)
         control.update(n_species, float(objective.max()))
         state["generation"] += 1
         elapsed = time.perf_counter() - start
@@ -268,14 +348,20 @@ def evolve(
                 flush=True,
             )
 
-    population.run(evaluate_generation, spec.generations)
+    # One generation at a time (the same as run(n): no fitness termination), checkpointing between them.
+    while state["generation"] < spec.generations:
+        population.run(evaluate_generation, 1)
+        if checkpoint is not None and checkpoint.due(state["generation"], spec.generations):
+            kat_state = {"archive": archive, "control": control, "rows": rows, "timing_rows": timing_rows,
+                         "state": state}
+            _save_state(checkpoint, key, population, kat_state)
 
-    genomes, ev, scores, behaviours = state["last"]
+    genomes, ev, scores, behaviours, objective = state["last"]
     final = pd.DataFrame(
         {
             "genome": [int(x.key) for x in genomes],
-            "objective_s": ev.hold_seconds,
-            "performance": ev.hold_seconds / settings.normaliser_seconds,
+            "objective_s": objective,
+            "performance": objective / settings.normaliser_seconds,
             "score": np.asarray(scores, dtype=np.float64),
             "passes": ev.passes,
             "dispersion": ev.dispersion,
@@ -346,6 +432,7 @@ def genome_to_json(genome, genome_config) -> dict:
     }
 
 
+CHECKPOINT_FILE = "checkpoint.pkl"  # only while a run is unfinished
 ARTIFACTS = (
     "generations.parquet",
     "population.parquet",

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 import kat
+from kat.checkpoint import Checkpoint, fingerprint
 from kat.io import atomic_path, write_parquet
 from kat.sim.params import SimParams
 from kat.sim.state import END_CAP, END_OUT_OF_BOUNDS, END_TURNOVER
@@ -34,6 +35,7 @@ from kat.td.tiles import TileCoding
 from kat.td.transfer import MAPPINGS, transfer_weights
 
 LOG_FILE, WEIGHTS_FILE, RUN_FILE = "log.parquet", "weights.npy", "run.json"
+CHECKPOINT_FILE = "checkpoint.pkl"  # only while a run is unfinished
 
 
 @dataclass(frozen=True)
@@ -127,25 +129,48 @@ def _block_row(spec: TDRunSpec, block: int, outcomes) -> dict:
     }
 
 
-def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr) -> TDResult:
-    """Learn ``spec.episodes`` episodes block by block; progress lines (one per block) go to ``progress``."""
+def run_key(spec: TDRunSpec) -> str:
+    """What a checkpoint must belong to: the spec (with its transfer source) and the kat source."""
+    from kat._numba_cache import source_hash
+
+    return fingerprint(spec.describe(), source_hash())
+
+
+def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr,
+              checkpoint: Checkpoint | None = None) -> TDResult:
+    """Learn ``spec.episodes`` episodes block by block; progress lines (one per block) go to ``progress``.
+    With ``checkpoint``, the weights, every keeper's traces and memory and the log so far are saved every
+    ``checkpoint.every`` blocks, and an existing checkpoint of the same run is resumed (same result)."""
     learner = Learner(spec.task, spec.config, initial_weights(spec), spec.params)
     rows = []
     block = spec.config.block
     n_blocks = -(-spec.episodes // block)
-    started = time.perf_counter()
-    for b in range(n_blocks):
+    key = run_key(spec) if checkpoint is not None else ""
+    saved = checkpoint.load(key) if checkpoint is not None else None
+    if saved is not None:
+        learner.weights[...] = saved["weights"]
+        for live, kept in zip(learner._memory, saved["memory"]):
+            live[...] = kept
+        rows = saved["rows"]
+        if progress is not None:
+            print(f"td {spec.config.algorithm} {spec.task} seed {spec.seed}: resuming after block "
+                  f"{len(rows)} from {checkpoint.path}", file=progress, flush=True)
+    started, resumed_at = time.perf_counter(), len(rows) * block
+    for b in range(len(rows), n_blocks):
         first = b * block
         outcomes = learner.learn(spec.seed, first, min(block, spec.episodes - first))
         rows.append(_block_row(spec, b, outcomes))
         if progress is not None:
             done = first + len(outcomes.episode)
-            rate = done / max(time.perf_counter() - started, 1e-9)
+            rate = (done - resumed_at) / max(time.perf_counter() - started, 1e-9)
             row = rows[-1]
             print(f"td {spec.config.algorithm} {spec.task} seed {spec.seed}: block {b + 1}/{n_blocks}, "
                   f"episodes {done}/{spec.episodes}, hold {row['hold_seconds']:.2f} s "
                   f"(performance {row['performance']:.3f}), {rate:,.0f} episodes/s",
                   file=progress, flush=True)
+        if checkpoint is not None and checkpoint.due(b + 1, n_blocks):
+            checkpoint.save(key, {"weights": learner.weights.copy(), "rows": rows,
+                                  "memory": [m.copy() for m in learner._memory]})
     return TDResult(spec, pd.DataFrame(rows), learner.weights, learner.coding)
 
 
@@ -186,8 +211,12 @@ def load_run(path: str | Path) -> SavedRun:
 
 
 def run_td(spec: TDRunSpec, out_dir: str | Path, progress: TextIO | None = sys.stderr,
-           provenance: dict | None = None) -> TDResult:
-    """Learn and write the artifacts: ``learn_run`` then ``write_run``."""
-    result = learn_run(spec, progress)
+           provenance: dict | None = None, checkpoint_every: int = 0) -> TDResult:
+    """Learn and write the artifacts: ``learn_run`` then ``write_run``; with ``checkpoint_every`` > 0 the
+    run checkpoints to ``out_dir/checkpoint.pkl`` (removed once the artifacts are written)."""
+    checkpoint = Checkpoint(Path(out_dir) / CHECKPOINT_FILE, checkpoint_every) if checkpoint_every else None
+    result = learn_run(spec, progress, checkpoint)
     write_run(result, out_dir, provenance)
+    if checkpoint is not None:
+        checkpoint.clear()
     return result
