@@ -3,8 +3,13 @@
 
 from snakemake.utils import validate
 
+from kat.validation import validate_config
+
 configfile: "config/config.yaml"
 
+# Every problem at once, each as "key: value — what is allowed", before any job; then the schema, which
+# documents every key with the same rules (and fills in the defaults of the checkpoints section).
+validate_config(config)
 validate(config, "workflow/schemas/config.schema.yaml")
 
 report: "workflow/report/workflow.rst"

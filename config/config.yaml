@@ -38,3 +38,8 @@ baselines:
   policies: [hold, random, handcoded]
   episodes: 1000
   seed: 0
+
+# How often runs save a checkpoint to resume from after an interruption (0 = never).
+checkpoints:
+  ne_every: 5                    # generations between NE checkpoints
+  td_every: 10                   # episode blocks between TD checkpoints

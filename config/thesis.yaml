@@ -45,3 +45,7 @@ baselines:
   policies: [hold, random, handcoded]
   episodes: 10000
   seed: 0
+
+checkpoints:             # resume points after an interruption (0 = never)
+  ne_every: 10           # generations between NE checkpoints
+  td_every: 10           # episode blocks (of 150 episodes) between TD checkpoints

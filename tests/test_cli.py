@@ -33,22 +33,25 @@ def test_kat_sim_reads_simulator_parameters(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["sim", "--task", "2v2"], "K >= 3, T >= 2"),
-    (["sim", "--policy", "greedy"], "unknown policy 'greedy'"),
-    (["sim", "--episodes", "0"], "--episodes must be at least 1"),
-    (["sim", "--seed", "-4"], "--seed must be non-negative"),
+    (["sim", "--task", "2v2"], "argument --task: '2v2' — a task KvT with K >= 3 keepers, T >= 2 takers"),
+    (["sim", "--policy", "greedy"], "argument --policy: 'greedy' — one of hold, random, handcoded"),
+    (["sim", "--episodes", "0"], "argument --episodes: '0' — an integer >= 1"),
+    (["sim", "--seed", "-4"], "argument --seed: '-4' — an integer >= 0"),
 ])
-def test_kat_sim_refuses_bad_arguments(argv, message):
+def test_kat_sim_refuses_bad_arguments(argv, message, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
-    assert message in str(exc.value)
+    assert exc.value.code == 2  # an argparse usage error, before any episode
+    assert message in capsys.readouterr().err
 
 
-def test_kat_sim_refuses_unknown_parameters(tmp_path):
+def test_kat_sim_refuses_unknown_parameters(tmp_path, capsys):
     params = tmp_path / "p.yaml"
     params.write_text("turnover: 4\n")
-    with pytest.raises(SystemExit, match="unknown simulator parameter"):
+    with pytest.raises(SystemExit) as exc:
         main(["sim", "--params", str(params)])
+    assert exc.value.code == 2
+    assert "sim.turnover: 4 — unknown sim key; did you mean turnover_cycles?" in capsys.readouterr().err
 
 
 def test_bench_runs_and_reports_the_ratio():

@@ -110,16 +110,17 @@ def test_kat_td_run_and_metrics(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["td", "run", "--out", "x", "--algorithm", "td0"], "algorithm must be one of"),
-    (["td", "run", "--out", "x", "--set", "lambda=1"], "unknown TD parameter"),
-    (["td", "run", "--out", "x", "--set", "lam"], "--set needs KEY=VALUE"),
-    (["td", "run", "--out", "x", "--episodes", "0"], "episodes must be at least 1"),
-    (["td", "run", "--out", "x", "--transfer-from", "/nonexistent"], "is not a finished TD run"),
+    (["td", "run", "--out", "x", "--algorithm", "td0"], "--algorithm: 'td0' — one of sarsa, q"),
+    (["td", "run", "--out", "x", "--set", "lambda=1"], "unknown td key; did you mean lam?"),
+    (["td", "run", "--out", "x", "--set", "lam"], "KEY=VALUE with KEY a td setting"),
+    (["td", "run", "--out", "x", "--episodes", "0"], "--episodes: '0' — an integer >= 1"),
+    (["td", "run", "--out", "x", "--transfer-from", "/nonexistent"], "an existing directory"),
 ])
-def test_kat_td_refuses_bad_arguments(argv, message):
+def test_kat_td_refuses_bad_arguments(argv, message, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
-    assert message in str(exc.value)
+    assert exc.value.code == 2  # argparse: refused before any work
+    assert message in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("argv,text", [(["td", "--help"], "metrics"),

@@ -70,4 +70,4 @@ def test_bad_config_is_refused_before_any_job(tmp_path, text, message):
 def test_unsupported_task_in_config_is_refused(tmp_path):
     proc = _snakemake(tmp_path, _config(tmp_path, TINY.replace("[3v2, 6v5]", "[3v2, 2v2]")), "all", "-n")
     assert proc.returncode != 0
-    assert "K >= 3, T >= 2" in proc.stdout + proc.stderr
+    assert "K >= 3 keepers, T >= 2 takers" in proc.stdout + proc.stderr

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import fields
 from pathlib import Path
 
@@ -14,7 +15,9 @@ def from_mapping(cls, values: dict | None, what: str):
     known = {f.name for f in fields(cls)}
     unknown = sorted(set(values) - known)
     if unknown:
-        raise ValueError(f"unknown {what} {unknown}; known: {sorted(known)}")
+        close = {k: difflib.get_close_matches(str(k), sorted(known), n=1) for k in unknown}
+        hints = "".join(f"did you mean {m[0]!r} for {k!r}? " for k, m in close.items() if m)
+        raise ValueError(f"unknown {what} {unknown}; {hints}known: {sorted(known)}")
     return cls(**values)
 
 

@@ -7,7 +7,9 @@ study:
   ne_methods: [neat, hyperneat]
   ne_variants: [os, ons]
   td_algorithms: [sarsa, q]
-ne: {pop_size: 8, trials: 2, source_generations: 2, target_generations: 2, max_species: 4, max_species_size: 4}
+# novelty_k below pop_size: the k nearest neighbours are among the other 7 genomes (and the archive)
+ne: {pop_size: 8, trials: 2, source_generations: 2, target_generations: 2, max_species: 4, max_species_size: 4,
+     novelty_k: 7}
 td: {source_episodes: 30, target_episodes: 60, block: 15}
 sim: {max_cycles: 300}
 baselines: {policies: [hold, handcoded], episodes: 20, seed: 0}

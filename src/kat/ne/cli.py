@@ -5,43 +5,60 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from kat.settings import load_sections, parse_overrides
+from kat.cli_types import (
+    checked_sections,
+    existing_file,
+    method_name,
+    non_negative_int,
+    positive_int,
+    setting_override,
+    task_name,
+    variant_name,
+)
 
 
 def add_evolve_parser(sub) -> None:
     p = sub.add_parser("evolve", help="one neuro-evolution run (NEAT or HyperNEAT, one search variant)")
-    p.add_argument("--method", required=True, help="neat or hyperneat")
-    p.add_argument("--variant", required=True, help="os, ns, ons, gns or ogn")
-    p.add_argument("--task", default="3v2", help="KvT, e.g. 3v2")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--method", required=True, type=method_name, help="neat or hyperneat")
+    p.add_argument("--variant", required=True, type=variant_name, help="os, ns, ons, gns or ogn")
+    p.add_argument("--task", default="3v2", type=task_name, help="KvT, e.g. 3v2 (K >= 3, T >= 2)")
+    p.add_argument("--seed", type=non_negative_int, default=0)
     p.add_argument(
         "--generations",
-        type=int,
+        type=positive_int,
         help="default: ne.source_generations (ne.target_generations with --initial)",
     )
-    p.add_argument("--initial", help="population.pkl of a source run: transfer it (the whole population)")
-    p.add_argument("--config", help="YAML with 'ne:' and 'sim:' mappings (kat's config file works)")
+    p.add_argument("--initial", type=existing_file,
+                   help="population.pkl of a source run: transfer it (the whole population)")
+    p.add_argument("--config", type=existing_file,
+                   help="YAML with 'ne:' and 'sim:' mappings (kat's config file works)")
     p.add_argument(
         "--set",
         action="append",
         default=[],
+        type=setting_override("ne"),
         metavar="KEY=VALUE",
         help="override an ne setting, e.g. --set pop_size=50 (repeatable)",
     )
     p.add_argument("--out", required=True, help="directory for the run's artifacts")
     p.add_argument("--quiet", action="store_true", help="no per-generation progress")
+    p.add_argument("--checkpoint-every", type=non_negative_int, default=5, metavar="N",
+                   help="save the run's state to OUT/checkpoint.pkl every N generations and resume from it "
+                        "after an interruption (0: never; default 5)")
     p.set_defaults(func=cmd_evolve)
 
 
 def cmd_evolve(args: argparse.Namespace) -> int:
     import sys
 
-    from kat.ne.run import RunSpec, evolve, load_population, write_run
+    from kat.checkpoint import Checkpoint
+    from kat.ne.run import CHECKPOINT_FILE, RunSpec, evolve, load_population, write_run
     from kat.ne.settings import NESettings
     from kat.sim.params import SimParams
 
-    ne, sim = load_sections(args.config, ("ne", "sim"), "kat evolve")
-    ne.update(parse_overrides(args.set, "kat evolve"))
+    # every key, value and combination of the settings (file and --set), before any work (status 2)
+    ne, sim = checked_sections(args.config, ("ne", "sim"), "kat evolve", {"ne": dict(args.set)},
+                               variants=(args.variant,))
     try:
         settings = NESettings.from_dict(ne)
         params = SimParams.from_dict(sim)
@@ -52,8 +69,12 @@ def cmd_evolve(args: argparse.Namespace) -> int:
         spec = RunSpec(args.method, args.variant, args.task, args.seed, generations, settings, params)
     except (OSError, TypeError, ValueError) as exc:
         raise SystemExit(f"kat evolve: {exc}") from None
-    result = evolve(spec, initial, progress=None if args.quiet else sys.stderr)
+    every = args.checkpoint_every
+    checkpoint = Checkpoint(Path(args.out) / CHECKPOINT_FILE, every) if every else None
+    result = evolve(spec, initial, progress=None if args.quiet else sys.stderr, checkpoint=checkpoint)
     paths = write_run(result, args.out)
+    if checkpoint is not None:
+        checkpoint.clear()
     last = result.generations.iloc[-1]
     print(
         f"{spec.method}/{spec.variant} {spec.task} seed {spec.seed}: {generations} generations, final max "

@@ -6,7 +6,18 @@ import argparse
 import sys
 from pathlib import Path
 
-from kat.settings import load_sections, parse_overrides
+from kat.cli_types import (
+    TD_RUN_KEYS,
+    algorithm_name,
+    checked_sections,
+    existing_dir,
+    existing_file,
+    mapping_name,
+    non_negative_int,
+    positive_int,
+    setting_override,
+    task_name,
+)
 
 
 def add_td_parser(sub) -> None:
@@ -14,18 +25,26 @@ def add_td_parser(sub) -> None:
     tsub = td.add_subparsers(dest="td_command", required=True)
 
     run = tsub.add_parser("run", help="one learning run (optionally from a source run's weights)")
-    run.add_argument("--algorithm", default="sarsa", help="sarsa (SARSA(λ)) or q (Q(λ))")
-    run.add_argument("--task", default="3v2", help="KvT, e.g. 3v2 or 6v5")
-    run.add_argument("--seed", type=int, default=0)
-    run.add_argument("--episodes", type=int, help="default: 4500 in 3v2, 15000 in other tasks")
-    run.add_argument("--transfer-from", metavar="RUN_DIR",
+    run.add_argument("--algorithm", default="sarsa", type=algorithm_name,
+                     help="sarsa (SARSA(λ)) or q (Q(λ))")
+    run.add_argument("--task", default="3v2", type=task_name, help="KvT, e.g. 3v2 or 6v5")
+    run.add_argument("--seed", type=non_negative_int, default=0)
+    run.add_argument("--episodes", type=positive_int, help="default: 4500 in 3v2, 15000 in other tasks")
+    run.add_argument("--transfer-from", metavar="RUN_DIR", type=existing_dir,
                      help="a finished run whose weights initialise this one")
-    run.add_argument("--mapping", default="related", help="transfer mapping: related (default) or zero")
-    run.add_argument("--config", help="YAML with 'td:' and 'sim:' mappings (kat's config file works)")
+    run.add_argument("--mapping", default="related", type=mapping_name,
+                     help="transfer mapping: related (default) or zero")
+    run.add_argument("--config", type=existing_file,
+                     help="YAML with 'td:' and 'sim:' mappings (kat's config file works)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     type=setting_override("td", ("algorithm", *TD_RUN_KEYS),
+                                           "use --algorithm and --episodes"),
                      help="override a TD parameter, e.g. --set lam=0.5 (repeatable)")
     run.add_argument("--out", required=True, help="directory for the run's artifacts")
     run.add_argument("--quiet", action="store_true", help="no per-block progress")
+    run.add_argument("--checkpoint-every", type=non_negative_int, default=10, metavar="N",
+                     help="save the learner's state to OUT/checkpoint.pkl every N episode blocks and resume "
+                          "from it after an interruption (0: never; default 10)")
     run.set_defaults(func=cmd_td_run)
 
     met = tsub.add_parser("metrics", help="§5.5.3 transfer metrics from run logs (curves averaged over runs)")
@@ -41,9 +60,11 @@ def cmd_td_run(args: argparse.Namespace) -> int:
     from kat.td.config import TDConfig
     from kat.td.run import TDRunSpec, Transfer, load_run, run_td
 
-    td, sim = load_sections(args.config, ("td", "sim"), "kat td")
-    td.update(parse_overrides(args.set, "kat td"))
-    td["algorithm"] = args.algorithm
+    # every key, value and combination of the settings (file and --set), before any work (status 2)
+    td, sim = checked_sections(args.config, ("td", "sim"), "kat td run",
+                               {"td": dict(args.set) | {"algorithm": args.algorithm}})
+    for key in TD_RUN_KEYS:  # the workflow's run lengths; --episodes sets this run's
+        td.pop(key, None)
     try:
         config = TDConfig.from_dict(td)
         params = SimParams.from_dict(sim)
@@ -51,7 +72,8 @@ def cmd_td_run(args: argparse.Namespace) -> int:
         spec = TDRunSpec(args.task, args.seed, config, args.episodes, params, transfer)
     except (OSError, TypeError, ValueError) as exc:
         raise SystemExit(f"kat td run: {exc}") from None
-    result = run_td(spec, args.out, progress=None if args.quiet else sys.stderr)
+    result = run_td(spec, args.out, progress=None if args.quiet else sys.stderr,
+                    checkpoint_every=args.checkpoint_every)
     log = result.log
     print(f"td {config.algorithm} {spec.task} seed {spec.seed}"
           f"{f' (transfer: {transfer.mapping} from {args.transfer_from})' if transfer else ''}: "
