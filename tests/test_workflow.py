@@ -3,8 +3,10 @@ config errors before any job."""
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -176,3 +178,99 @@ def test_the_schema_documents_every_setting():
     for section, cls in (("ne", NESettings), ("td", TDConfig), ("sim", SimParams)):
         listed = set(schema[section]["properties"])
         assert {f.name for f in dataclasses.fields(cls)} <= listed, section
+
+
+def test_kat_verify_passes_the_finished_tiny_study(tiny_study):
+    proc = subprocess.run([sys.executable, "-m", "kat.cli", "verify", "results", "--config", str(TINY)],
+                          capture_output=True, text=True, cwd=tiny_study)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
+    assert proc.stdout.splitlines()[-1].endswith(" artifacts checked, 0 problems")
+
+
+def test_kat_verify_and_the_aggregation_name_every_tampered_file(tiny_study, tmp_path):
+    import yaml
+
+    from kat.aggregate import aggregate
+    from kat.provenance import sidecar_path
+    from kat.study import Study
+    from kat.verify import IntegrityError
+
+    shutil.copytree(tiny_study / "results", tmp_path / "results")
+    runs = tmp_path / "results" / "runs"
+    truncated = runs / "td/algorithm~q/task~4v3/transfer~nt/seed~00/log.parquet"
+    truncated.write_bytes(truncated.read_bytes()[:200])
+    altered = runs / "ne/method~neat/variant~ons/task~4v3/transfer~bt/seed~01/generations.parquet"
+    data = bytearray(altered.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    altered.write_bytes(bytes(data))
+    deleted = runs / "ne/method~hyperneat/variant~os/task~3v2/transfer~source/seed~00/champion.json"
+    deleted.unlink()
+    population = runs / "ne/method~hyperneat/variant~ons/task~4v3/transfer~nt/seed~01/population.parquet"
+    corrupt = sidecar_path(population)
+    corrupt.write_text(corrupt.read_text()[:40])
+    leftover = runs / "td/algorithm~sarsa/task~3v2/transfer~source/seed~00/.x.tmp"
+    leftover.write_text("")
+    proc = subprocess.run([sys.executable, "-m", "kat.cli", "verify", "results", "--config", str(TINY)],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    out = proc.stdout
+    for kind, path in (("altered", truncated), ("altered", altered), ("missing", deleted),
+                       ("bad_sidecar", corrupt), ("leftover_tmp", leftover)):
+        shown = path.relative_to(tmp_path).as_posix()
+        assert f"  {shown}\n" in out, (kind, shown, out)
+        assert any(line.startswith(f"{kind} (") for line in out.splitlines()), kind
+    for path in (truncated, altered, deleted, population):
+        assert f"-f {path.relative_to(tmp_path).as_posix()}\n" in out
+    assert "truncated?" in out and "stale_input (4)" in out
+    with pytest.raises(IntegrityError) as caught:
+        aggregate(Study.from_config(yaml.safe_load(TINY.read_text())), tmp_path / "results", tmp_path / "agg")
+    message = str(caught.value)
+    for path in (truncated, altered, deleted, corrupt):
+        assert str(path) in message
+    assert not (tmp_path / "agg").exists()
+
+
+def _artifacts(results: Path) -> dict[str, bytes]:
+    """Every result file whose bytes are a pure function of (config, seed): all but logs, benchmarks,
+    provenance sidecars (they hold times) and wall-time records."""
+    skip_dirs = {"logs", "benchmarks"}
+    out = {}
+    for path in sorted(results.rglob("*")):
+        rel = path.relative_to(results)
+        if (not path.is_file() or rel.parts[0] in skip_dirs or path.name.endswith(".prov.json")
+                or path.name in ("timings.parquet", "report.html")):
+            continue
+        out[str(rel)] = path.read_bytes()
+    return out
+
+
+def test_a_killed_workflow_resumes_to_the_uninterrupted_results(tiny_study, tmp_path):
+    work = tmp_path / "killed"
+    work.mkdir()
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work),
+           "--configfile", str(TINY), "--cores", "2", "all"]
+    # its own session, so the kill takes down snakemake and every job it started, like a lost node
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    finished = 0
+    try:
+        for line in proc.stderr:
+            finished += line.startswith("Finished jobid")
+            if finished >= 12:
+                os.killpg(proc.pid, signal.SIGKILL)
+                break
+    finally:
+        proc.wait(timeout=600)
+    assert finished >= 12, "the workflow finished before it could be killed"
+    assert not (work / "results" / "aggregate" / "runs.parquet").exists()
+    # no partial file is left where an artifact belongs (atomic writes leave only dot-tmp files behind)
+    assert not [p for p in (work / "results").rglob("*") if p.is_file() and p.stat().st_size == 0
+                and p.suffix != ".log"]
+    unlock = snakemake(work, "--unlock", config=TINY)
+    assert unlock.returncode == 0, unlock.stderr[-2000:]
+    resumed = snakemake(work, "--cores", "2", "all", "--rerun-incomplete", config=TINY)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    ours, theirs = _artifacts(work / "results"), _artifacts(tiny_study / "results")
+    assert sorted(ours) == sorted(theirs)
+    differing = [name for name in ours if ours[name] != theirs[name]]
+    assert not differing, differing

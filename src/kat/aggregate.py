@@ -9,8 +9,11 @@ import pandas as pd
 
 from kat.io import write_parquet
 from kat.study import Study, cell_paths
+from kat.verify import check_artifacts
 
 DATASETS = ("ne_progress.parquet", "ne_final.parquet", "td_progress.parquet", "runs.parquet")
+# The artifacts of each run that the aggregation reads (and so checks first).
+READS = {"ne": ("generations.parquet", "population.parquet", "champion.json"), "td": ("log.parquet",)}
 
 
 def _with_cell(frame: pd.DataFrame, kind: str, cell: dict) -> pd.DataFrame:
@@ -23,10 +26,19 @@ def _with_cell(frame: pd.DataFrame, kind: str, cell: dict) -> pd.DataFrame:
     return frame
 
 
-def aggregate(study: Study, results: str | Path, out_dir: str | Path, meta: dict | None = None) -> dict:
-    """Read every run of ``study`` under ``results`` and write the four datasets; returns their paths."""
+def aggregate(study: Study, results: str | Path, out_dir: str | Path, meta: dict | None = None, *,
+              check: bool = True) -> dict:
+    """Read every run of ``study`` under ``results`` and write the four datasets; returns their paths.
+
+    With ``check`` (the default), every artifact to be read is first checked against its sidecar, when it
+    has one: if any is missing, altered or has an unreadable sidecar, :class:`kat.verify.IntegrityError`
+    names all of them with their rebuild commands and nothing is written."""
+    cells = cell_paths(study, results)
+    if check:
+        check_artifacts([d / name for kind, _, d in cells for name in READS[kind]], results,
+                        what="run artifacts read by the aggregation")
     progress, final, td, runs = [], [], [], []
-    for kind, cell, directory in cell_paths(study, results):
+    for kind, cell, directory in cells:
         if kind == "ne":
             gens = pd.read_parquet(directory / "generations.parquet")
             pop = pd.read_parquet(directory / "population.parquet")

@@ -88,8 +88,11 @@ def cmd_cells(args: argparse.Namespace) -> int:
 
 
 def add_cells_parser(sub) -> None:
+    from kat.cli_types import study_config
+
     cells = sub.add_parser("cells", help="list the cells (one run each) of a study configuration")
-    cells.add_argument("--config", default="config/config.yaml")
+    cells.add_argument("--config", default="config/config.yaml", type=study_config,
+                       help="the study's configuration (checked in full before anything is listed)")
     cells.add_argument("--results", default="results", help="results directory the paths start with")
     cells.add_argument("--kind", choices=("all", "ne", "td"), default="all")
     cells.add_argument("--coordinates", action="store_true", help="print coordinates instead of paths")
@@ -101,23 +104,28 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"kat {kat.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
+    from kat.cli_types import non_negative_int, policy_name, positive_int, sim_params_file, task_name
+
     sim = sub.add_parser("sim", help="play keepaway episodes with a baseline policy")
-    sim.add_argument("--task", default="3v2", help="KvT, e.g. 3v2 or 6v5 (K >= 3, T >= 2)")
-    sim.add_argument("--policy", default="handcoded", help="hold, random or handcoded")
-    sim.add_argument("--episodes", type=int, default=1000)
-    sim.add_argument("--seed", type=int, default=0)
-    sim.add_argument("--params",
+    sim.add_argument("--task", default="3v2", type=task_name, help="KvT, e.g. 3v2 or 6v5 (K >= 3, T >= 2)")
+    sim.add_argument("--policy", default="handcoded", type=policy_name, help="hold, random or handcoded")
+    sim.add_argument("--episodes", type=positive_int, default=1000)
+    sim.add_argument("--seed", type=non_negative_int, default=0)
+    sim.add_argument("--params", type=sim_params_file,
                      help="YAML file of simulator parameters (a mapping, or a config with 'sim:')")
-    sim.add_argument("--workers", type=int, default=0, help="threads (default: all available cores)")
+    sim.add_argument("--workers", type=non_negative_int, default=0,
+                     help="threads (default 0: all available cores)")
     sim.add_argument("--out", help="write the episodes to this Parquet file")
     sim.set_defaults(func=cmd_sim)
 
     from kat.analysis.cli import add_analyse_parser
     from kat.ne.cli import add_evolve_parser
     from kat.provenance import add_provenance_parser
+    from kat.verify import add_verify_parser
 
     add_evolve_parser(sub)
     add_provenance_parser(sub)
+    add_verify_parser(sub)
     add_cells_parser(sub)
     add_analyse_parser(sub)
 
