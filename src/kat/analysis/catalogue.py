@@ -8,6 +8,7 @@ from pathlib import Path
 from kat.analysis import claims as claims_module
 from kat.analysis.data import StudyData
 from kat.analysis.labels import THESIS_TASKS, task_label, task_table_id
+from kat.analysis.measures import nonfinite_counts
 from kat.analysis.table import Table, write_table, write_text
 from kat.analysis.tables_appendix import appendix_builders
 from kat.analysis.tables_chapters import CHAPTER_TABLES
@@ -27,7 +28,15 @@ def build_tables(data: StudyData, ids: list[str] | None = None) -> list[Table]:
     unknown = sorted(set(ids or ()) - set(builders))
     if unknown:
         raise KeyError(f"no table {unknown} for this study; tables: {', '.join(builders)}")
-    return [builders[table_id]() for table_id in (ids or builders)]
+    tables = [builders[table_id]() for table_id in (ids or builders)]
+    left_out = nonfinite_counts(data)
+    if left_out:
+        note = (
+            "Left out as NaN or infinite: " + "; ".join(f"{n} {what}" for what, n in left_out.items()) + "."
+        )
+        for table in tables:
+            table.notes.append(note)
+    return tables
 
 
 def table_ids(tasks) -> list[str]:
@@ -138,4 +147,7 @@ def write_claims(
     data: StudyData, markdown_path: str | Path, csv_path: str | Path | None = None, context: str = ""
 ) -> list[Path]:
     """Evaluate every headline claim on ``data`` and write the report (and its evidence CSV)."""
+    left_out = nonfinite_counts(data)
+    if left_out:
+        context += " Left out as NaN or infinite: " + "; ".join(f"{n} {w}" for w, n in left_out.items()) + "."
     return claims_module.write_claims(claims_module.evaluate_claims(data), markdown_path, csv_path, context)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from kat.sim.task import Task
@@ -25,6 +26,53 @@ TRANSFER_LABEL = {"bt": "behaviour transfer", "nt": "no transfer"}
 VARIANT_COLOUR = {"os": "#1f77b4", "ns": "#ff7f0e", "ons": "#2ca02c", "gns": "#d62728", "ogn": "#9467bd"}
 ALGORITHM_COLOUR = {"sarsa": "#8c564b", "q": "#7f7f7f"}
 METHOD_COLOUR = {"neat": "#17becf", "hyperneat": "#bcbd22"}
+
+# The columns the analysis reads from each dataset (kat.aggregate writes these and more).
+REQUIRED_COLUMNS = {
+    "runs": (
+        "kind",
+        "method",
+        "variant",
+        "algorithm",
+        "task",
+        "transfer",
+        "seed",
+        "final_max_performance",
+        "champion_complexity",
+    ),
+    "ne_progress": (
+        "method",
+        "variant",
+        "task",
+        "transfer",
+        "seed",
+        "generation",
+        "max_performance",
+        "champion_complexity",
+    ),
+    "ne_final": ("method", "variant", "task", "transfer", "seed", "performance", "complexity"),
+    "td_progress": (
+        "algorithm",
+        "task",
+        "transfer",
+        "seed",
+        "block",
+        "first_episode",
+        "episodes",
+        "performance",
+    ),
+}
+
+NE_RUN_COLUMNS = ("method", "variant", "final_max_performance", "champion_complexity")
+LABEL_COLUMNS = ("kind", "method", "variant", "algorithm", "task", "transfer")
+COUNT_COLUMNS = ("seed", "generation", "block", "first_episode", "episodes")
+
+
+def _empty_column(column: str, length: int) -> pd.Series:
+    if column in LABEL_COLUMNS:
+        return pd.Series([None] * length, dtype="str")
+    return pd.Series([np.nan] * length, dtype="float64" if column not in COUNT_COLUMNS or length else "int64")
+
 
 DATASET_FILES = {
     "runs": "runs.parquet",
@@ -62,6 +110,31 @@ class StudyData:
     ne_progress: pd.DataFrame
     ne_final: pd.DataFrame
     td_progress: pd.DataFrame
+
+    def __post_init__(self) -> None:
+        # An empty dataset (a study without NE or TD runs) is written without columns, and a study of one
+        # kind has no use for the other kind's run columns: give them the columns the analysis reads. A
+        # dataset that has rows needing a column it lacks is not an aggregate of kat's.
+        for name, columns in REQUIRED_COLUMNS.items():
+            frame = getattr(self, name)
+            missing = [c for c in columns if c not in frame.columns]
+            needed = [c for c in missing if len(frame) and not self._unused(name, frame, c)]
+            if needed:
+                raise ValueError(f"aggregate dataset {name} lacks the columns {needed}")
+            if missing:
+                object.__setattr__(
+                    self, name, frame.assign(**{c: _empty_column(c, len(frame)) for c in missing})
+                )
+
+    @staticmethod
+    def _unused(name: str, frame: pd.DataFrame, column: str) -> bool:
+        """Whether ``column`` of the runs dataset only matters for a kind of run it does not hold."""
+        if name != "runs" or "kind" not in frame.columns:
+            return False
+        kinds = set(frame["kind"])
+        return (column in NE_RUN_COLUMNS and "ne" not in kinds) or (
+            column == "algorithm" and "td" not in kinds
+        )
 
     @classmethod
     def load(cls, directory: str | Path) -> StudyData:

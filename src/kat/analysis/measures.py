@@ -49,6 +49,23 @@ def first_crossing(curve, threshold: float) -> int | None:
     return int(hits[0]) if len(hits) else None
 
 
+def nonfinite_counts(data: StudyData) -> dict[str, int]:
+    """How many recorded values the analysis must leave out because they are NaN or infinite, per
+    quantity (the rank tests and means drop them; the tables and the claims report say so)."""
+    checks = {
+        "NE runs' final task performance": data.runs.loc[data.runs["kind"] == "ne", "final_max_performance"],
+        "NE generations' best performance": data.ne_progress["max_performance"],
+        "final-generation genomes' performance": data.ne_final["performance"],
+        "TD blocks' performance": data.td_progress["performance"],
+    }
+    out = {}
+    for name, values in checks.items():
+        bad = int((~np.isfinite(pd.to_numeric(values, errors="coerce").to_numpy(dtype=float))).sum())
+        if bad:
+            out[name] = bad
+    return out
+
+
 # ---- task performance ----
 
 
@@ -181,11 +198,11 @@ def ne_complexity(data: StudyData) -> pd.DataFrame:
     mean and maximum normalised complexity (Tables 4.8, 4.9, Figure 4.9)."""
     norm = complexity_normalisers(data)
     perf = ne_task_performance(data)
-    perf["normalised"] = perf["complexity"] / perf["method"].map(norm)
+    perf["normalised"] = perf["complexity"] / perf["method"].map(norm).astype("float64")
     final = data.ne_final
     final = final[final["transfer"] != "source"]
     pop = final.groupby([*NE_KEYS, "seed"])["complexity"].agg(["min", "mean", "max"]).reset_index()
-    scale = pop["method"].map(norm)
+    scale = pop["method"].map(norm).astype("float64")
     for column in ("min", "mean", "max"):
         pop[f"population_{column}"] = pop.pop(column) / scale
     return perf.merge(pop, on=[*NE_KEYS, "seed"], how="left")
@@ -222,9 +239,8 @@ def ne_performance_levels(data: StudyData, width: float = 0.05) -> pd.DataFrame:
     progress = data.ne_progress
     progress = progress[progress["transfer"] == "bt"].sort_values([*NE_KEYS, "seed", "generation"])
     level = np.floor(progress["max_performance"].to_numpy() / width + 1e-9) * width
-    frame = progress.assign(
-        level=np.round(level, 6), normalised=progress["champion_complexity"] / progress["method"].map(norm)
-    )
+    scale = progress["method"].map(norm).astype("float64")
+    frame = progress.assign(level=np.round(level, 6), normalised=progress["champion_complexity"] / scale)
     first = frame.groupby([*NE_KEYS, "seed", "level"], sort=False).first().reset_index()
     first["generations"] = first["generation"] + 1
     return first[[*NE_KEYS, "seed", "level", "generations", "normalised"]]

@@ -19,7 +19,7 @@ def _mean_sd(values) -> dict:
     n = len(values)
     return {
         "mean": float(values.mean()) if n else math.nan,
-        "sd": float(values.std(ddof=1)) if n > 1 else (0.0 if n == 1 else math.nan),
+        "sd": float(values.std(ddof=1)) if n > 1 else math.nan,
         "n": n,
     }
 
