@@ -43,43 +43,35 @@ METHOD_VARIANT = re.compile(r"^(N|HN)\((\w+)\)$")
 # --- cells -------------------------------------------------------------------------------------------
 
 
-def plain(text: str) -> int | float | None:
+def _cell(text: str, pattern: re.Pattern, what: str) -> re.Match | None:
+    """The match of a printed cell, None for an empty cell; anything else stops the transcription."""
     text = text.strip()
     if text in NO_VALUE:
         return None
-    if not PLAIN.match(text):
-        raise ValueError(f"not a plain number: {text!r}")
-    return int(text) if "." not in text else float(text)
+    m = pattern.match(text)
+    if not m:
+        raise ValueError(f"not {what}: {text!r}")
+    return m
+
+
+def plain(text: str) -> int | float | None:
+    m = _cell(text, PLAIN, "a plain number")
+    return None if m is None else (int(m[0]) if "." not in m[0] else float(m[0]))
 
 
 def percent(text: str) -> float | None:
-    text = text.strip()
-    if text in NO_VALUE:
-        return None
-    m = PERCENT.match(text)
-    if not m:
-        raise ValueError(f"not a percentage: {text!r}")
-    return float(m[1])
+    m = _cell(text, PERCENT, "a percentage")
+    return None if m is None else float(m[1])
 
 
 def mean_sd(text: str) -> dict | None:
-    text = text.strip()
-    if text in NO_VALUE:
-        return None
-    m = MEAN_SD.match(text)
-    if not m:
-        raise ValueError(f"not mean ± sd: {text!r}")
-    return {"mean": float(m[1]), "sd": float(m[2])}
+    m = _cell(text, MEAN_SD, "mean ± sd")
+    return None if m is None else {"mean": float(m[1]), "sd": float(m[2])}
 
 
 def value_range(text: str) -> dict | None:
-    text = text.strip()
-    if text in NO_VALUE:
-        return None
-    m = RANGE.match(text)
-    if not m:
-        raise ValueError(f"not a [min,max] range: {text!r}")
-    return {"min": float(m[1]), "max": float(m[2])}
+    m = _cell(text, RANGE, "a [min,max] range")
+    return None if m is None else {"min": float(m[1]), "max": float(m[2])}
 
 
 def p_value(text: str) -> dict | None:
