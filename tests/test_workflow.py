@@ -9,6 +9,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -274,3 +275,40 @@ def test_a_killed_workflow_resumes_to_the_uninterrupted_results(tiny_study, tmp_
     assert sorted(ours) == sorted(theirs)
     differing = [name for name in ours if ours[name] != theirs[name]]
     assert not differing, differing
+
+
+def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
+    """The workflow passes the checkpoint interval to the run and Snakemake leaves the checkpoint (not an
+    output) in place, so rerunning a killed job continues it, with the uninterrupted job's artifacts."""
+    config = tmp_path / "long.yaml"
+    config.write_text(TINY.read_text().replace("source_generations: 2", "source_generations: 8")
+                      + "checkpoints: {ne_every: 2, td_every: 2}\n")
+    cell = "results/runs/ne/method~neat/variant~os/task~3v2/transfer~source/seed~00"
+    target = f"{cell}/generations.parquet"
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    for work in (whole, killed):
+        work.mkdir()
+    assert snakemake(whole, "--cores", "1", target, config=config).returncode == 0
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(killed),
+           "--configfile", str(config), "--cores", "1", target]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    checkpoint = killed / cell / "checkpoint.pkl"
+    try:
+        for _ in range(1200):
+            if checkpoint.is_file() or proc.poll() is not None:
+                break
+            time.sleep(0.05)
+        os.killpg(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait(timeout=60)
+    assert checkpoint.is_file(), "the job ended before it wrote a checkpoint"
+    assert not (killed / target).exists()
+    assert snakemake(killed, "--unlock", config=config).returncode == 0
+    resumed = snakemake(killed, "--cores", "1", target, "--rerun-incomplete", config=config)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    log = (killed / "results" / "logs" / cell.removeprefix("results/")).with_suffix(".log")
+    assert "resuming after generation" in log.read_text()
+    assert not checkpoint.exists()
+    for name in ("generations.parquet", "population.parquet", "population.pkl", "champion.json"):
+        assert (killed / cell / name).read_bytes() == (whole / cell / name).read_bytes(), name
