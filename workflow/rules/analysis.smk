@@ -2,7 +2,8 @@
 # claims report, rebuilt from results/aggregate. One job per table and per figure, so any one of them
 # can be rebuilt alone (`snakemake -f results/tables/table_A_1.csv`).
 
-from kat.analysis.catalogue import TABLE_SUFFIXES, describe_table, table_ids
+from kat.analysis.catalogue import describe_table, table_files, table_ids
+from kat.analysis.table import table_stem
 from kat.analysis.figures import FIGURES, expected_figure_files
 from kat.provenance import config_digest, git_state
 
@@ -17,10 +18,6 @@ ANALYSIS_PROVENANCE = {
     "config_digest": config_digest({k: config.get(k) for k in ("study", "ne", "td", "sim")}),
     "kat_source": KAT_SOURCE,
 }
-
-
-def table_stem(table_id):
-    return "table_" + table_id.replace(".", "_")
 
 
 def table_id_of(wildcards):
@@ -125,6 +122,6 @@ rule analysis_claims:
 
 
 def analysis_outputs():
-    tables = [f"{RESULTS}/tables/{table_stem(t)}{s}" for t in TABLE_IDS for s in TABLE_SUFFIXES]
+    tables = [f"{RESULTS}/tables/{name}" for t in TABLE_IDS for name in table_files(t)]
     figures = [f"{RESULTS}/figures/{stem}.{ext}" for stem in FIGURE_STEMS for ext in ("png", "svg")]
     return [*tables, f"{RESULTS}/tables/index.md", *figures, *rules.analysis_claims.output]

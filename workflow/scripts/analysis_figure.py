@@ -11,9 +11,6 @@ sm = snakemake  # noqa: F821
 start = time.time()
 data = StudyData.load(Path(sm.input.runs_parquet).parent)
 written = write_figures(data, Path(sm.output.png).parent, ids=[sm.params.figure_id])
-missing = [p for p in sm.output if Path(p) not in {Path(w) for w in written}]
-if missing:
-    raise RuntimeError(f"figure {sm.params.figure_id} has no data to draw; expected {missing}")
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 record_outputs(list(sm.output), sm.rule, {"figure": sm.params.figure_id}, study_config, list(sm.input), start,
                time.time())

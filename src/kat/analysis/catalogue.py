@@ -9,7 +9,7 @@ from kat.analysis import claims as claims_module
 from kat.analysis.data import StudyData
 from kat.analysis.labels import THESIS_TASKS, task_label, task_table_id
 from kat.analysis.measures import nonfinite_counts
-from kat.analysis.table import Table, write_table, write_text
+from kat.analysis.table import Table, table_stem, write_table, write_text
 from kat.analysis.tables_appendix import appendix_builders
 from kat.analysis.tables_chapters import CHAPTER_TABLES
 from kat.analysis.thesis import load_thesis_tables, thesis_table
@@ -53,10 +53,6 @@ def table_ids(tasks) -> list[str]:
     ids += [task_table_id("D", 7, t) for t in tasks]
     ids.append("D.12")
     return ids
-
-
-def table_stem(table_id: str) -> str:
-    return "table_" + table_id.replace(".", "_")
 
 
 TABLE_SUFFIXES = (".csv", ".md", "_vs_thesis.csv", "_vs_thesis.md")

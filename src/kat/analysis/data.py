@@ -93,11 +93,6 @@ def ordered(values, order: tuple[str, ...]) -> tuple[str, ...]:
     return tuple(v for v in order if v in present)
 
 
-def combo_label(method: str, variant: str) -> str:
-    """The thesis's label of a method x variant combination, e.g. ``HN(ONS)``."""
-    return f"{METHOD_SHORT[method]}({variant.upper()})"
-
-
 @dataclass(frozen=True)
 class StudyData:
     """The four aggregate datasets of a study (``kat.aggregate``), target-task rows of interest first.

@@ -25,6 +25,11 @@ VALUE_FIELDS = {
 }
 
 
+def table_stem(table_id: str) -> str:
+    """The file name stem of a table: ``B.11`` -> ``table_B_11``."""
+    return "table_" + table_id.replace(".", "_")
+
+
 @dataclass
 class Table:
     """A table in long form: one row per (row label, column label) with the table kind's fields.
@@ -45,7 +50,7 @@ class Table:
 
     @property
     def stem(self) -> str:
-        return "table_" + self.id.replace(".", "_").replace("/", "_")
+        return table_stem(self.id)
 
     def cell(self, row: str, column: str) -> pd.Series | None:
         hit = self.long[(self.long["row"] == row) & (self.long["column"] == column)]
