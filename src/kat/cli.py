@@ -133,6 +133,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_td_parser(sub)
 
+    from kat.replay.cli import add_replay_parser
+
+    add_replay_parser(sub)
+
     bench = sub.add_parser("bench", help="benchmarks (same as python -m kat.bench)", add_help=False)
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     bench.set_defaults(func=cmd_bench)

@@ -145,15 +145,16 @@ class KeepawayGymEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() needs render_mode='rgb_array'")
             return None
-        if self._painter is None:
-            from kat.replay.draw import FieldPainter
+        from kat.replay.draw import field_figure, figure_rgb
 
-            self._painter = FieldPainter(self.task.keepers, self.task.takers, self.params.half_width,
+        if self._painter is None:
+            self._painter = field_figure(self.task.keepers, self.task.takers, self.params.half_width,
                                          title=f"kat keepaway {self.task.name}")
+        fig, painter = self._painter
         sim = self.sim
         note = END_REASONS.get(int(sim.counters[C_END]), "").replace("_", " ")
-        self._painter.update(sim.world, sim.cycle, sim.holder, note=note)
-        return self._painter.rgb()
+        painter.update(sim.world, sim.cycle, sim.holder, note=note)
+        return figure_rgb(fig)
 
     def close(self) -> None:
         self._painter = None

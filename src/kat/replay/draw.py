@@ -15,26 +15,21 @@ BALL_RADIUS = 0.3
 
 
 class FieldPainter:
-    """A matplotlib figure of a ``keepers``v``takers`` field that :meth:`update` redraws in place."""
+    """The artists of one keepaway field in the matplotlib axes ``ax``; :meth:`update` moves them."""
 
-    def __init__(self, keepers: int, takers: int, half_width: float = 10.0, title: str = "",
-                 size_inches: float = 4.0, dpi: int = 64) -> None:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
+    def __init__(self, ax, keepers: int, takers: int, half_width: float = 10.0, title: str = "",
+                 fontsize: float = 7.0) -> None:
         from matplotlib.patches import Circle, Rectangle
 
         self.keepers, self.takers, self.half = keepers, takers, half_width
-        self.fig = Figure(figsize=(size_inches, size_inches * 1.1), dpi=dpi)
-        FigureCanvasAgg(self.fig)
-        ax = self.fig.add_axes((0.02, 0.02, 0.96, 0.96 / 1.1))
         self.ax = ax
         margin = 1.5
         ax.set_xlim(-half_width - margin, half_width + margin)
-        ax.set_ylim(-half_width - margin, half_width + margin)
+        ax.set_ylim(-half_width - margin, half_width + margin + 2.0)  # a band above the field for text
         ax.set_aspect("equal")
         ax.set_axis_off()
         ax.add_patch(Rectangle((-half_width - margin, -half_width - margin), 2 * (half_width + margin),
-                               2 * (half_width + margin), color="#2f6f2f", zorder=0))
+                               2 * (half_width + margin) + 2.0, color="#2f6f2f", zorder=0))
         ax.add_patch(Rectangle((-half_width, -half_width), 2 * half_width, 2 * half_width,
                                facecolor=FIELD_COLOUR, edgecolor="white", linewidth=1.5, zorder=1))
         (self.pass_line,) = ax.plot([], [], linestyle="--", color=PASS_COLOUR, linewidth=1.5, zorder=2)
@@ -49,15 +44,18 @@ class FieldPainter:
                             edgecolor="white", linewidth=0.8, zorder=4)
             ax.add_patch(circle)
             self.players.append(circle)
-            self.labels.append(ax.text(0, 0, str(i + 1) if keeper else "", color="white", fontsize=6,
-                                       ha="center", va="center", zorder=5))
+            self.labels.append(ax.text(0, 0, str(i + 1) if keeper else "", color="white",
+                                       fontsize=fontsize * 0.8, ha="center", va="center", zorder=5))
         self.ball = Circle((0, 0), BALL_RADIUS, facecolor="white", edgecolor="black", linewidth=0.8,
                            zorder=6)
         ax.add_patch(self.ball)
-        self.title = self.fig.text(0.03, 0.975, title, fontsize=7, va="top", ha="left")
-        self.clock = self.fig.text(0.97, 0.975, "", fontsize=8, va="top", ha="right", family="monospace")
-        self.note = ax.text(0, 0, "", color="white", fontsize=11, ha="center", va="center", zorder=7,
-                            fontweight="bold")
+        top = half_width + margin + 1.0
+        self.title = ax.text(-half_width - margin + 0.3, top, title, color="white", fontsize=fontsize,
+                             va="center", ha="left")
+        self.clock = ax.text(half_width + margin - 0.3, top, "", color="white", fontsize=fontsize + 1,
+                             va="center", ha="right", family="monospace")
+        self.note = ax.text(0, 0, "", color="white", fontsize=fontsize + 4, ha="center", va="center",
+                            zorder=7, fontweight="bold")
 
     def update(self, world: np.ndarray, cycle: int, holder: int = -1,
                pass_pair: tuple[int, int] | None = None, note: str = "") -> None:
@@ -79,7 +77,21 @@ class FieldPainter:
         self.clock.set_text(f"{cycle / 10.0:6.1f} s")
         self.note.set_text(note)
 
-    def rgb(self) -> np.ndarray:
-        """The current picture as an (H, W, 3) uint8 array."""
-        self.fig.canvas.draw()
-        return np.asarray(self.fig.canvas.buffer_rgba())[..., :3].copy()
+
+
+def field_figure(keepers: int, takers: int, half_width: float = 10.0, title: str = "",
+                 size_inches: float = 4.0, dpi: int = 64):
+    """A figure holding one field: (figure, painter); the figure has its own Agg canvas (no pyplot)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(size_inches, size_inches * 1.08), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    return fig, FieldPainter(ax, keepers, takers, half_width, title)
+
+
+def figure_rgb(fig) -> np.ndarray:
+    """The figure's current picture as an (H, W, 3) uint8 array."""
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()

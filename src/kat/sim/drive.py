@@ -24,6 +24,7 @@ class PolicyDriver:
         if len(table) != 1:
             raise ValueError(f"a driver plays one policy, got a table of {len(table)}")
         self.table = table
+        self.name = policy if isinstance(policy, str) else getattr(policy, "name", "policy")
         self.kind = int(table.kinds[0])
         self._floats = table.floats[table.f_off[0]:table.f_off[1]]
         self._ints = table.ints[table.i_off[0]:table.i_off[1]]
