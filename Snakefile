@@ -21,6 +21,7 @@ include: "workflow/rules/ne.smk"
 include: "workflow/rules/td.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/replays.smk"
 
 
 rule all:
@@ -28,3 +29,4 @@ rule all:
         baseline_outputs(),
         rules.aggregate.output,
         analysis_outputs(),
+        replay_outputs(),

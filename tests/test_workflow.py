@@ -3,6 +3,7 @@ config errors before any job."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -22,6 +23,8 @@ ANALYSIS = {"analysis_table": 45, "analysis_figure": 18, "analysis_tables_index"
 # The tiny study (4v3 only, OS and ONS): 8 + 5 + 4 tables; no SOM of GNS/OGN (E.3), 5 SOMs fewer.
 TINY_ANALYSIS = {"analysis_table": 17, "analysis_figure": 13, "analysis_tables_index": 1,
                  "analysis_claims": 1}
+REPLAYS = {"replay": 12}  # one per method x task
+TINY_REPLAYS = {"replay": 4}
 
 
 def snakemake(workdir: Path, *args: str, config: Path | None = None, timeout: int = 900):
@@ -44,7 +47,7 @@ def test_default_config_plans_every_cell(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     # 2 methods x 5 variants x 5 seeds x (1 source + 5 targets x 2) and 2 algorithms x 5 seeds x 11
     assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 550, "td_run": 110,
-                             **ANALYSIS}
+                             **ANALYSIS, **REPLAYS}
 
 
 def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
@@ -53,14 +56,14 @@ def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
                      config=ROOT / "config" / "thesis.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
-                             **ANALYSIS}
+                             **ANALYSIS, **REPLAYS}
 
 
 def test_thesis_config_plans_the_whole_study(tmp_path):
     proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "thesis.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
-                             **ANALYSIS}
+                             **ANALYSIS, **REPLAYS}
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +95,7 @@ def test_rebuilding_one_cell_touches_only_it_and_its_dependants(tiny_study):
     assert planned(alone) == {"ne_run": 1}
     downstream = snakemake(tiny_study, "-n", "--cores", "2", "all", "-R", source, config=TINY)
     # the source run, its one transfer run (4v3 bt, same method/variant/seed), the aggregate and the analysis
-    assert planned(downstream) == {"all": 1, "aggregate": 1, "ne_run": 2, **TINY_ANALYSIS}
+    assert planned(downstream) == {"all": 1, "aggregate": 1, "ne_run": 2, **TINY_ANALYSIS, **TINY_REPLAYS}
     table = snakemake(tiny_study, "-n", "--cores", "2", "-f", "results/tables/table_B_11.csv", config=TINY)
     assert planned(table) == {"analysis_table": 1}
     nothing = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY)
@@ -113,6 +116,14 @@ def test_tiny_study_writes_every_table_figure_and_the_claims(tiny_study):
     versus = pd.read_csv(tables / "table_A_1_vs_thesis.csv")
     assert {"thesis", "kat", "difference"} <= set(versus.columns) and len(versus) == 2 * 8
     assert len(list((tiny_study / "results" / "figures").glob("figure_*.png"))) == 13
+    replays = tiny_study / "results" / "replays"
+    for method in ("neat", "hyperneat"):
+        for task in ("3v2", "4v3"):
+            stem = replays / f"replay_{method}_{task}"
+            assert stem.with_suffix(".gif").stat().st_size > 1000 and stem.with_suffix(".png").is_file()
+            assert (replays / f"replay_{method}_{task}.gif.prov.json").is_file()
+            chosen = json.loads(stem.with_suffix(".json").read_text())
+            assert chosen["method"] == method and chosen["task"] == task and chosen["hold_seconds"] > 0
     claims = (tiny_study / "results" / "report" / "claims.md").read_text()
     assert "HyperNEAT evolves better keepaway teams than NEAT" in claims and "inconclusive" in claims
 
@@ -121,7 +132,7 @@ def test_the_snakemake_report_collects_tables_figures_and_claims(tiny_study):
     proc = snakemake(tiny_study, "--report", "results/report.html", config=TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
     html = (tiny_study / "results" / "report.html").read_text()
-    for needle in ("Table A.1", "Figure 4.3", "headline claims", "config digest"):
+    for needle in ("Table A.1", "Figure 4.3", "headline claims", "config digest", "Replay: neat in 4v3"):
         assert needle in html
 
 

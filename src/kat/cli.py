@@ -23,11 +23,32 @@ def _sim_params(path: str | None):
         raise SystemExit(f"kat: bad simulator parameters in {path}: {exc}") from None
 
 
+def evaluate_with_progress(task, policy, episodes: int, seed: int, params, workers: int, quiet: bool):
+    """:func:`kat.sim.evaluate` in about 50 batches with a progress display (episode i depends only on
+    (seed, i), so the batches give exactly the episodes of one call)."""
+    import numpy as np
+
+    from kat.progress import Progress
+    from kat.sim import EpisodeResults, evaluate
+
+    batch = max(1000, -(-episodes // 50))
+    parts = []
+    with Progress(episodes, f"sim {task.name} {policy.name}", "episodes", enabled=not quiet) as bar:
+        for lo in range(0, episodes, batch):
+            n = min(batch, episodes - lo)
+            parts.append(evaluate(task, policy, n, seed, params, first_episode=lo, workers=workers))
+            bar.update_to(lo + n)
+    if len(parts) == 1:
+        return parts[0]
+    return EpisodeResults(**{f: np.concatenate([getattr(p, f) for p in parts])
+                             for f in EpisodeResults.__dataclass_fields__})
+
+
 def cmd_sim(args: argparse.Namespace) -> int:
     """Play episodes of a baseline policy and summarise them (optionally save them as Parquet)."""
     from kat.io import write_parquet
     from kat.policies import make_baseline
-    from kat.sim import Task, evaluate
+    from kat.sim import Task
     from kat.sim.batch import default_workers
 
     try:
@@ -41,7 +62,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
         raise SystemExit("kat sim: --seed must be non-negative")
     params = _sim_params(args.params)
     workers = args.workers or default_workers()
-    result = evaluate(task, policy, args.episodes, args.seed, params, workers=workers)
+    result = evaluate_with_progress(task, policy, args.episodes, args.seed, params, workers, args.quiet)
     frame = result.to_frame()
     hold = frame["hold_seconds"]
     ends = frame["end_reason"].value_counts().to_dict()
@@ -116,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--workers", type=non_negative_int, default=0,
                      help="threads (default 0: all available cores)")
     sim.add_argument("--out", help="write the episodes to this Parquet file")
+    sim.add_argument("--quiet", action="store_true", help="no progress display")
     sim.set_defaults(func=cmd_sim)
 
     from kat.analysis.cli import add_analyse_parser

@@ -54,6 +54,7 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     from kat.checkpoint import Checkpoint
     from kat.ne.run import CHECKPOINT_FILE, RunSpec, evolve, load_population, write_run
     from kat.ne.settings import NESettings
+    from kat.progress import Progress
     from kat.sim.params import SimParams
 
     # every key, value and combination of the settings (file and --set), before any work (status 2)
@@ -71,7 +72,10 @@ def cmd_evolve(args: argparse.Namespace) -> int:
         raise SystemExit(f"kat evolve: {exc}") from None
     every = args.checkpoint_every
     checkpoint = Checkpoint(Path(args.out) / CHECKPOINT_FILE, every) if every else None
-    result = evolve(spec, initial, progress=None if args.quiet else sys.stderr, checkpoint=checkpoint)
+    with Progress(generations, f"{spec.method}/{spec.variant} {spec.task} seed {spec.seed}", "gen",
+                  stream=sys.stderr, enabled=not args.quiet) as bar:
+        result = evolve(spec, initial, progress=None if args.quiet else bar, checkpoint=checkpoint,
+                        reporter=lambda done, row: bar.update_to(done, max=f"{row['max_objective_s']:.2f} s"))
     paths = write_run(result, args.out)
     if checkpoint is not None:
         checkpoint.clear()

@@ -15,6 +15,7 @@ import pickle
 import random
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -230,10 +231,12 @@ def evolve(
     initial: SavedPopulation | None = None,
     progress: TextIO | None = sys.stderr,
     checkpoint: Checkpoint | None = None,
+    reporter: Callable[[int, dict], None] | None = None,
 ) -> RunResult:
     """Run neuro-evolution; ``initial`` (a source run's final population) makes it a transfer run.
     With ``checkpoint``, the run's full state is saved every ``checkpoint.every`` generations and an
-    existing checkpoint of the same run is resumed; the result is the same either way."""
+    existing checkpoint of the same run is resumed; the result is the same either way. ``reporter``
+    (e.g. a progress bar) is called after each generation with (generations done, its row)."""
     settings = spec.settings
     task = Task.parse(spec.task)
     config = make_config(settings, genome_config_section(spec.method, settings, task))
@@ -347,6 +350,8 @@ def evolve(
                 file=progress,
                 flush=True,
             )
+        if reporter is not None:
+            reporter(state["generation"], rows[-1])
 
     # One generation at a time (the same as run(n): no fitness termination), checkpointing between them.
     while state["generation"] < spec.generations:

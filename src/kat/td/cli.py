@@ -56,6 +56,7 @@ def add_td_parser(sub) -> None:
 
 
 def cmd_td_run(args: argparse.Namespace) -> int:
+    from kat.progress import Progress
     from kat.sim.params import SimParams
     from kat.td.config import TDConfig
     from kat.td.run import TDRunSpec, Transfer, load_run, run_td
@@ -72,8 +73,11 @@ def cmd_td_run(args: argparse.Namespace) -> int:
         spec = TDRunSpec(args.task, args.seed, config, args.episodes, params, transfer)
     except (OSError, TypeError, ValueError) as exc:
         raise SystemExit(f"kat td run: {exc}") from None
-    result = run_td(spec, args.out, progress=None if args.quiet else sys.stderr,
-                    checkpoint_every=args.checkpoint_every)
+    with Progress(spec.episodes, f"td {config.algorithm} {spec.task} seed {spec.seed}", "episodes",
+                  stream=sys.stderr, enabled=not args.quiet) as bar:
+        result = run_td(spec, args.out, progress=None if args.quiet else bar,
+                        checkpoint_every=args.checkpoint_every,
+                        reporter=lambda done, row: bar.update_to(done, hold=f"{row['hold_seconds']:.2f} s"))
     log = result.log
     print(f"td {config.algorithm} {spec.task} seed {spec.seed}"
           f"{f' (transfer: {transfer.mapping} from {args.transfer_from})' if transfer else ''}: "

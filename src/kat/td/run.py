@@ -16,6 +16,7 @@ import hashlib
 import json
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -137,8 +138,10 @@ def run_key(spec: TDRunSpec) -> str:
 
 
 def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr,
-              checkpoint: Checkpoint | None = None) -> TDResult:
-    """Learn ``spec.episodes`` episodes block by block; progress lines (one per block) go to ``progress``.
+              checkpoint: Checkpoint | None = None,
+              reporter: Callable[[int, dict], None] | None = None) -> TDResult:
+    """Learn ``spec.episodes`` episodes block by block; progress lines (one per block) go to ``progress``,
+    and ``reporter`` (e.g. a progress bar) gets (episodes done, the block's row) after each block.
     With ``checkpoint``, the weights, every keeper's traces and memory and the log so far are saved every
     ``checkpoint.every`` blocks, and an existing checkpoint of the same run is resumed (same result)."""
     learner = Learner(spec.task, spec.config, initial_weights(spec), spec.params)
@@ -160,6 +163,8 @@ def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr,
         first = b * block
         outcomes = learner.learn(spec.seed, first, min(block, spec.episodes - first))
         rows.append(_block_row(spec, b, outcomes))
+        if reporter is not None:
+            reporter(first + len(outcomes.episode), rows[-1])
         if progress is not None:
             done = first + len(outcomes.episode)
             rate = (done - resumed_at) / max(time.perf_counter() - started, 1e-9)
@@ -211,11 +216,12 @@ def load_run(path: str | Path) -> SavedRun:
 
 
 def run_td(spec: TDRunSpec, out_dir: str | Path, progress: TextIO | None = sys.stderr,
-           provenance: dict | None = None, checkpoint_every: int = 0) -> TDResult:
+           provenance: dict | None = None, checkpoint_every: int = 0,
+           reporter: Callable[[int, dict], None] | None = None) -> TDResult:
     """Learn and write the artifacts: ``learn_run`` then ``write_run``; with ``checkpoint_every`` > 0 the
     run checkpoints to ``out_dir/checkpoint.pkl`` (removed once the artifacts are written)."""
     checkpoint = Checkpoint(Path(out_dir) / CHECKPOINT_FILE, checkpoint_every) if checkpoint_every else None
-    result = learn_run(spec, progress, checkpoint)
+    result = learn_run(spec, progress, checkpoint, reporter)
     write_run(result, out_dir, provenance)
     if checkpoint is not None:
         checkpoint.clear()
