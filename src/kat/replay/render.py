@@ -127,7 +127,7 @@ def _caption(rec: Recording, cycle: int) -> str:
     if d < 0 or rec.decision_cycle[d] != cycle:
         return ""
     holder, receiver = int(rec.decision_holder[d]), int(rec.decision_receiver[d])
-    return f"K{holder + 1} holds" if receiver < 0 else f"K{holder + 1} passes to K{receiver + 1}"
+    return f"#{holder + 1} holds" if receiver < 0 else f"#{holder + 1} passes to #{receiver + 1}"
 
 
 def write_frames(rec: Recording, path: str | Path, panels: int = 6, dpi: int = 100) -> Path:
