@@ -44,6 +44,8 @@ def add_replay_parser(sub) -> None:
                    help="at most this many animation frames (longer episodes skip cycles; default 150)")
     p.add_argument("--fps", type=positive_int, default=10, help="frames per second (10: one cycle per frame)")
     p.add_argument("--panels", type=positive_int, default=6, help="moments in the still strip (default 6)")
+    p.add_argument("--dpi", type=positive_int, default=64,
+                   help="animation resolution (64: 256 x 276 pixels; default 64)")
     p.set_defaults(func=cmd_replay)
 
 
@@ -86,7 +88,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
           f"({rec.end_reason.replace('_', ' ')}), {len(rec.decision_cycle)} decisions, "
           f"{int((rec.decision_action > 0).sum())} passes")
     if args.out:
-        write_animation(rec, args.out, fps=args.fps, max_frames=args.max_frames)
+        write_animation(rec, args.out, fps=args.fps, max_frames=args.max_frames, dpi=args.dpi)
         print(f"  wrote {Path(args.out)}")
     if args.frames:
         write_frames(rec, args.frames, panels=args.panels)
