@@ -90,3 +90,14 @@ def test_mp4_is_deterministic(tiny_run, tmp_path):
     for path in (a, b):
         assert main(["replay", str(tiny_run), "--out", str(path), "--max-frames", "20"]) == 0
     assert a.read_bytes() == b.read_bytes() and a.stat().st_size > 1000
+
+
+def test_a_full_state_champion_plays_only_its_own_task(tmp_path, capsys):
+    run = tmp_path / "full"
+    spec = RunSpec("neat", "os", "3v2", 1, 1, TINY.replace(neat_inputs="full"))
+    write_run(evolve(spec, progress=None), run)
+    assert not load_champion(run).task_independent
+    with pytest.raises(SystemExit) as exc:
+        main(["replay", str(run), "--task", "4v3", "--out", str(tmp_path / "x.gif")])
+    assert exc.value.code == 2 and "full state of 3v2" in capsys.readouterr().err
+    assert main(["replay", str(run), "--frames", str(tmp_path / "x.png")]) == 0
