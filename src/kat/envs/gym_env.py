@@ -69,6 +69,7 @@ class KeepawayGymEnv(gym.Env):
         self._sim: KeepawayEnv | None = None
         self._last_holder = 0
         self._painter = None
+        self._drivers: dict = {}  # kat policies acting through kat_action, by name or identity
 
     # ---- the episode ----
 
@@ -133,11 +134,10 @@ class KeepawayGymEnv(gym.Env):
         :func:`kat.sim.evaluate` does, so playing it reproduces kat's own episodes."""
         from kat.sim.drive import PolicyDriver
 
-        drivers = self.__dict__.setdefault("_drivers", {})
         key = policy if isinstance(policy, str) else id(policy)
-        if key not in drivers:
-            drivers[key] = PolicyDriver(policy)
-        return drivers[key].action(self.sim)
+        if key not in self._drivers:
+            self._drivers[key] = (policy, PolicyDriver(policy))  # the policy kept alive: its id stays its own
+        return self._drivers[key][1].action(self.sim)
 
     # ---- rendering ----
 
