@@ -10,6 +10,8 @@ import numpy as np
 
 from kat.rng import rng_randint, rng_uniform
 from kat.sim.behaviours import (
+    GRID_X,
+    GRID_Y,
     get_open,
     grid_inverse_distances,
     grid_validity,
@@ -23,8 +25,20 @@ from kat.sim.behaviours import (
     prediction_tables,
 )
 from kat.sim.observe import sort_by_distance
-from kat.sim.params import P_CONE, P_COS_TURN, P_HALF, P_HOLD_R, P_HORIZON, P_KD, P_MAX_CYCLES, P_TURNOVER
+from kat.sim.params import (
+    P_CONE,
+    P_COS_TURN,
+    P_HALF,
+    P_HOLD_R,
+    P_HORIZON,
+    P_KD,
+    P_MAX_CYCLES,
+    P_REGIME,
+    P_TAKER_START,
+    P_TURNOVER,
+)
 from kat.sim.physics import collide, move_all, turn_to
+from kat.sim.released import collide_released, move_released, random_bodies, released_commands
 from kat.sim.state import (
     BX,
     BY,
@@ -60,11 +74,13 @@ _jit = nb.njit(cache=True, nogil=True, inline="always")
 def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
     """The per-cycle work arrays of an episode with ``n_players`` players: prediction tables (2, H)
     (filled), intercept cycles (n,), accelerations (n + 1, 2), float32 inverse distances to the GetOpen
-    grid plus a congestion row (n + 1, 25), GetOpen work space (5, 25) and a player order (n,)."""
+    grid plus a congestion row (n + 1, 25), GetOpen work space (5 + 2 (n + 1), 25) and a player order
+    (n,). Rows 5..5+n of the GetOpen work space hold the released regime's per-player memory (carried
+    from cycle to cycle within an episode), the next n + 1 rows its collision work space."""
     tables = np.zeros((2, int(prm[P_HORIZON])))
     prediction_tables(prm, tables)
     return (tables, np.zeros(n_players, dtype=np.int64), np.zeros((n_players + 1, 2)),
-            np.zeros((n_players + 1, N_GRID), dtype=np.float32), np.zeros((5, N_GRID)),
+            np.zeros((n_players + 1, N_GRID), dtype=np.float32), np.zeros((5 + 2 * (n_players + 1), N_GRID)),
             np.zeros(n_players, dtype=np.int64))
 
 
@@ -75,6 +91,9 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
     fourth, ball 4 m in from the first keeper's corner. ``rng`` must hold the episode's stream."""
     half = prm[P_HALF]
     n = world.shape[0] - 1
+    if prm[P_REGIME] != 0.0:
+        reset_released(world, counters, sums, rng, n_keepers, prm)
+        return
     rot = rng_randint(rng, 3)
     for i in range(3):
         corner = (i + rot) % 3
@@ -89,8 +108,10 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
     for i in range(3, n_keepers):
         world[i, X] = rng_uniform(rng, -1.0, 1.0)
         world[i, Y] = rng_uniform(rng, -1.0, 1.0)
+    outside = prm[P_TAKER_START] != 0.0
     for j in range(n_keepers, n):
-        world[j, X] = -half + rng_uniform(rng, 0.0, 3.0)
+        u = rng_uniform(rng, 0.0, 3.0)
+        world[j, X] = -half - u if outside else -half + u
         world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
     world[n, X] = -half + 4.0
     world[n, Y] = -half + 4.0
@@ -110,6 +131,52 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
         else:
             world[i, BX] = 1.0
             world[i, BY] = 0.0
+    counters[:] = 0
+    counters[C_PASS_KICKER] = -1
+    counters[C_PASS_TARGET] = -1
+    counters[C_PASS_CYCLE] = -1
+    counters[C_HOLDER] = -1
+    counters[C_CONTROL] = -1
+    sums[:] = 0.0
+
+
+@_jit
+def reset_released(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.ndarray,
+                   n_keepers: int, prm: np.ndarray) -> None:
+    """KeepawayRef.resetField: keeper i takes slot (i + r) mod K, r uniform in 0..K-1, slots 0-2 the
+    corners (-,-), (+,-), (+,+) 0-3 m inward, further slots U(-1, 1)^2; takers 0-3 m from the fourth
+    corner (outside the field in x with taker_start "outside", as released); ball at (-6, -6) at rest;
+    players at rest with uniform body directions."""
+    half = prm[P_HALF]
+    n = world.shape[0] - 1
+    rot = rng_randint(rng, n_keepers)
+    for i in range(n_keepers):
+        slot = (i + rot) % n_keepers
+        if slot == 0:
+            world[i, X] = -half + rng_uniform(rng, 0.0, 3.0)
+            world[i, Y] = -half + rng_uniform(rng, 0.0, 3.0)
+        elif slot == 1:
+            world[i, X] = half - rng_uniform(rng, 0.0, 3.0)
+            world[i, Y] = -half + rng_uniform(rng, 0.0, 3.0)
+        elif slot == 2:
+            world[i, X] = half - rng_uniform(rng, 0.0, 3.0)
+            world[i, Y] = half - rng_uniform(rng, 0.0, 3.0)
+        else:
+            world[i, X] = rng_uniform(rng, -1.0, 1.0)
+            world[i, Y] = rng_uniform(rng, -1.0, 1.0)
+    outside = prm[P_TAKER_START] != 0.0
+    for j in range(n_keepers, n):
+        u = rng_uniform(rng, 0.0, 3.0)
+        world[j, X] = -half - u if outside else -half + u
+        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
+    world[n, X] = -half + 4.0
+    world[n, Y] = -half + 4.0
+    for k in range(n + 1):
+        world[k, VX] = 0.0
+        world[k, VY] = 0.0
+    world[n, BX] = 0.0
+    world[n, BY] = 0.0
+    random_bodies(world, rng)
     counters[:] = 0
     counters[C_PASS_KICKER] = -1
     counters[C_PASS_TARGET] = -1
@@ -149,11 +216,12 @@ def begin_cycle(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, n_kee
     control = -1
     best_k = 0.0
     best_t = 0.0
+    strict = prm[P_REGIME] != 0.0  # RoboCup#'s isBallKickable: strictly within the kickable distance
     for i in range(n):
         dx = bx - world[i, X]
         dy = by - world[i, Y]
         d2 = dx * dx + dy * dy
-        if d2 <= kd2:
+        if d2 < kd2 or (d2 == kd2 and not strict):
             if i < n_keepers:
                 if holder < 0 or d2 < best_k:
                     holder = i
@@ -188,6 +256,9 @@ def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: n
     for k in range(n + 1):
         acc[k, 0] = 0.0
         acc[k, 1] = 0.0
+    if prm[P_REGIME] != 0.0:
+        finish_released(world, counters, n_keepers, prm, rng, acc, grid, order, action)
+        return
     cos_turn = prm[P_COS_TURN]
     h = counters[C_HOLDER]
     c = counters[C_CONTROL]
@@ -263,6 +334,37 @@ def finish_cycle(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: n
 
 
 @_jit
+def finish_released(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.ndarray,
+                    rng: np.ndarray, acc: np.ndarray, grid: np.ndarray, order: np.ndarray,
+                    action: int) -> None:
+    """Steps 4-8 of a cycle in the released regime (rules in docs/simulator.md)."""
+    n = world.shape[0] - 1
+    h = counters[C_HOLDER]
+    t = counters[C_CYCLE]
+    target = -1
+    if h >= 0:
+        if counters[C_DECIDE] == 0:
+            target = counters[C_PASS_TARGET]
+            counters[C_PASS_CYCLE] = t
+        else:
+            if action < 0 or action >= n_keepers:
+                raise ValueError("policy returned an action outside 0..K-1")
+            counters[C_DECISIONS] += 1
+            if action > 0:
+                sort_by_distance(world, h, 0, n_keepers, order)
+                target = order[action - 1]
+                counters[C_PASSES] += 1
+                counters[C_PASS_KICKER] = h
+                counters[C_PASS_TARGET] = target
+                counters[C_PASS_CYCLE] = t
+    mem = grid[5:6 + n]
+    released_commands(world, counters, n_keepers, prm, rng, acc, mem, h, target, prm[P_HALF], GRID_X, GRID_Y)
+    move_released(world, acc, mem, prm, rng)
+    collide_released(world, prm, grid[6 + n:], rng)
+    referee(world, counters, n_keepers, prm)
+
+
+@_jit
 def referee(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.ndarray) -> None:
     """Count the cycle and end the episode on out of bounds, turnover or the length cap."""
     n = world.shape[0] - 1
@@ -270,7 +372,11 @@ def referee(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.nda
     half = prm[P_HALF]
     bx = world[n, X]
     by = world[n, Y]
+    released = prm[P_REGIME] != 0.0
     if abs(bx) >= half or abs(by) >= half:
+        if released:
+            # KeepawayRef checks the state at the start of the next step: that step counts too
+            counters[C_CYCLE] += 1
         counters[C_END] = END_OUT_OF_BOUNDS
         return
     kd = prm[P_KD]
@@ -280,7 +386,8 @@ def referee(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.nda
     for i in range(n):
         dx = bx - world[i, X]
         dy = by - world[i, Y]
-        if dx * dx + dy * dy <= kd2:
+        d2 = dx * dx + dy * dy
+        if d2 < kd2 or (d2 == kd2 and not released):
             if i < n_keepers:
                 keeper_near = True
             else:
@@ -290,6 +397,9 @@ def referee(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.nda
     elif keeper_near:
         counters[C_TURNOVER] = 0
     if counters[C_TURNOVER] >= prm[P_TURNOVER]:
+        if released:
+            # the count reaches TURNOVER_TIME in one step's check; the next step's check ends it
+            counters[C_CYCLE] += 2
         counters[C_END] = END_TURNOVER
         return
     if counters[C_CYCLE] >= prm[P_MAX_CYCLES]:

@@ -16,6 +16,13 @@ from kat.settings import from_mapping
 
 NOISE_SHAPES = ("square", "disc")
 BEV_VALUES = ("thesis", "released")
+REGIMES = ("text", "released")
+TAKER_STARTS = ("inside", "outside")
+# What choosing the released regime changes besides the behaviours, unless a value is given explicitly:
+# the released simulator moved players without noise and drew noise in the disc (docs/fidelity.md).
+# The pass target is the receiver's position after 4 full dashes; the takers start outside the field.
+RELEASED_REGIME_DEFAULTS = {"player_noise": False, "noise_shape": "disc", "pass_lead_cycles": 4,
+                            "taker_start": "outside"}
 
 
 @dataclass(frozen=True)
@@ -54,8 +61,14 @@ class SimParams:
     mark_skip: float = 3.0
     horizon: int = 32
     bev_values: str = field(default="thesis")
+    regime: str = "text"
+    taker_start: str = "inside"
 
     def __post_init__(self) -> None:
+        if self.regime not in REGIMES:
+            raise ValueError(f"regime must be one of {REGIMES}, got {self.regime!r}")
+        if self.taker_start not in TAKER_STARTS:
+            raise ValueError(f"taker_start must be one of {TAKER_STARTS}, got {self.taker_start!r}")
         if self.noise_shape not in NOISE_SHAPES:
             raise ValueError(f"noise_shape must be one of {NOISE_SHAPES}, got {self.noise_shape!r}")
         if self.bev_values not in BEV_VALUES:
@@ -81,8 +94,22 @@ class SimParams:
         return cls(player_noise=False, noise_shape="disc", turnover_cycles=turnover, bev_values="released")
 
     @classmethod
+    def of_regime(cls, regime: str, **changes) -> SimParams:
+        """Parameters of a regime: ``"text"`` is kat's default; ``"released"`` the behaviours of the
+        released simulator (RoboCup#) with its noise model and start positions
+        (:data:`RELEASED_REGIME_DEFAULTS`); ``changes`` override any value."""
+        if regime not in REGIMES:
+            raise ValueError(f"regime must be one of {REGIMES}, got {regime!r}")
+        base = dict(RELEASED_REGIME_DEFAULTS) if regime == "released" else {}
+        return cls(**{**base, **changes, "regime": regime})
+
+    @classmethod
     def from_dict(cls, values: dict | None) -> SimParams:
-        """Build from a (validated) config mapping; unknown keys are an error."""
+        """Build from a (validated) config mapping; unknown keys are an error. ``regime: released``
+        brings the released regime's defaults for the keys not given."""
+        values = dict(values or {})
+        if values.get("regime") == "released":
+            values = {**RELEASED_REGIME_DEFAULTS, **values}
         return from_mapping(cls, values, "simulator parameter(s)")
 
     def replace(self, **changes) -> SimParams:
@@ -112,6 +139,10 @@ class SimParams:
                 raw = NOISE_SHAPES.index(raw)
             elif name == "bev_values":
                 raw = BEV_VALUES.index(raw)
+            elif name == "regime":
+                raw = REGIMES.index(raw)
+            elif name == "taker_start":
+                raw = TAKER_STARTS.index(raw)
             values[index] = float(raw)
         return np.array(values, dtype=np.float64)
 
@@ -156,3 +187,5 @@ P_MARK_DIST = _INDEX["mark_distance"]
 P_MARK_SKIP = _INDEX["mark_skip"]
 P_HORIZON = _INDEX["horizon"]
 P_BEV = _INDEX["bev_values"]
+P_REGIME = _INDEX["regime"]
+P_TAKER_START = _INDEX["taker_start"]
