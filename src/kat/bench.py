@@ -22,41 +22,61 @@ BASELINE_NAMES = ("hold", "random", "handcoded")
 
 
 def bench_sim(tasks: list[str], policies: list[str], episodes: int, reference_episodes: int, repeats: int,
-              seed: int, out=sys.stdout) -> list[dict]:
-    """Compiled kernel versus reference, per task and policy, on one core. Returns the rows printed."""
-    params = SimParams()
+              seed: int, out=sys.stdout, regimes: tuple[str, ...] = ("text",)) -> list[dict]:
+    """Compiled kernel versus reference, per regime, task and policy, on one core. Returns the rows
+    printed; with several regimes, each regime's kernel speed is also given relative to the first's."""
     rows = []
-    header = (f"{'task':<5} {'policy':<10} {'kernel cyc/s':>13} {'kernel ep/s':>12} {'ref cyc/s':>10} "
-              f"{'ratio':>7} {'hold s':>7} {'passes':>7} {'episodes':>9}")
+    header = (f"{'regime':<9} {'task':<5} {'policy':<10} {'kernel cyc/s':>13} {'kernel ep/s':>12} "
+              f"{'ref cyc/s':>10} {'ratio':>7} {'hold s':>7} {'passes':>7} {'episodes':>9} "
+              f"{'vs ' + regimes[0]:>9}")
     print(header, file=out)
-    for name in tasks:
+    first: dict[tuple[str, str], float] = {}
+    for name, policy, regime in [(t, p, r) for t in tasks for p in policies for r in regimes]:
         task = Task.parse(name)
-        for policy in policies:
-            evaluate(task, policy, 4, seed, params)  # compile / load outside the timing
-            times = []
-            for _ in range(repeats):
-                start = time.perf_counter()
-                result = evaluate(task, policy, episodes, seed, params)
-                times.append(time.perf_counter() - start)
-            best = min(times)
-            cycles = int(result.hold_cycles.sum())
+        params = SimParams.of_regime(regime)
+        evaluate(task, policy, 4, seed, params)  # compile / load outside the timing
+        times = []
+        for _ in range(repeats):
             start = time.perf_counter()
-            ref_cycles = sum(run_episode(task, params, seed, e, policy)["hold_cycles"]
-                             for e in range(reference_episodes))
-            ref_time = time.perf_counter() - start
-            row = {
-                "task": task.name, "policy": policy,
-                "kernel_cycles_per_s": cycles / best, "kernel_episodes_per_s": episodes / best,
-                "reference_cycles_per_s": ref_cycles / ref_time,
-                "mean_hold_s": float(result.hold_seconds.mean()), "mean_passes": float(result.passes.mean()),
-                "episodes": episodes, "median_s": statistics.median(times),
-            }
-            row["ratio"] = row["kernel_cycles_per_s"] / row["reference_cycles_per_s"]
-            rows.append(row)
-            print(f"{task.name:<5} {policy:<10} {row['kernel_cycles_per_s']:>13,.0f} "
-                  f"{row['kernel_episodes_per_s']:>12,.0f} {row['reference_cycles_per_s']:>10,.0f} "
-                  f"{row['ratio']:>6.0f}x {row['mean_hold_s']:>7.2f} {row['mean_passes']:>7.2f} "
-                  f"{episodes:>9}", file=out, flush=True)
+            result = evaluate(task, policy, episodes, seed, params)
+            times.append(time.perf_counter() - start)
+        best = min(times)
+        cycles = int(result.hold_cycles.sum())
+        start = time.perf_counter()
+        ref_cycles = sum(run_episode(task, params, seed, e, policy)["hold_cycles"]
+                         for e in range(reference_episodes))
+        ref_time = time.perf_counter() - start
+        row = {
+            "regime": regime, "task": task.name, "policy": policy,
+            "kernel_cycles_per_s": cycles / best, "kernel_episodes_per_s": episodes / best,
+            "reference_cycles_per_s": ref_cycles / ref_time,
+            "mean_hold_s": float(result.hold_seconds.mean()), "mean_passes": float(result.passes.mean()),
+            "episodes": episodes, "median_s": statistics.median(times),
+        }
+        row["ratio"] = row["kernel_cycles_per_s"] / row["reference_cycles_per_s"]
+        first.setdefault((task.name, policy), row["kernel_cycles_per_s"])
+        row["vs_first_regime"] = row["kernel_cycles_per_s"] / first[(task.name, policy)]
+        rows.append(row)
+        print(f"{regime:<9} {task.name:<5} {policy:<10} {row['kernel_cycles_per_s']:>13,.0f} "
+              f"{row['kernel_episodes_per_s']:>12,.0f} {row['reference_cycles_per_s']:>10,.0f} "
+              f"{row['ratio']:>6.0f}x {row['mean_hold_s']:>7.2f} {row['mean_passes']:>7.2f} "
+              f"{episodes:>9} {row['vs_first_regime']:>8.1%}", file=out, flush=True)
+    return rows
+
+
+def bench_fidelity(episodes: int, seed: int, turnover: int | None, tasks: list[str] | None,
+                   out=sys.stdout) -> list[dict]:
+    """kat's released regime beside the reference table of RoboCup# (ratio per cell)."""
+    from kat.sim.fidelity import compare, fidelity_params, format_rows, reference_table
+
+    params = fidelity_params(turnover)
+    meta = reference_table()
+    print(f"released regime, turnover {params.turnover_cycles}, {episodes} episodes, seed {seed}; reference: "
+          f"RoboCup# turnover {meta['turnover_cycles']}, {meta['episodes']} episodes per cell", file=out)
+    rows = compare(episodes, seed, tasks=tasks, params=params, workers=default_workers())
+    print(format_rows(rows), file=out)
+    worst = max(abs(r["ratio"] - 1.0) for r in rows)
+    print(f"largest deviation of a mean: {worst:.1%}", file=out)
     return rows
 
 
@@ -86,6 +106,13 @@ def main(argv: list[str] | None = None) -> int:
     sim.add_argument("--repeats", type=int, default=3, help="kernel timings per cell; the best is shown")
     sim.add_argument("--seed", type=int, default=0)
     sim.add_argument("--threads", action="store_true", help="also measure multi-threaded throughput")
+    sim.add_argument("--regimes", nargs="+", default=["text", "released"], choices=("text", "released"),
+                     help="simulator regimes to time; speeds are also given relative to the first")
+    fid = sub.add_parser("fidelity", help="the released regime beside RoboCup#'s reference hold times")
+    fid.add_argument("--episodes", type=int, default=1000)
+    fid.add_argument("--seed", type=int, default=1)
+    fid.add_argument("--turnover", type=int, default=None, help="default: the reference table's (5)")
+    fid.add_argument("--tasks", nargs="+", default=None, type=lambda s: Task.parse(s).name)
     ctl = sub.add_parser("controllers", help="compiled NEAT/HyperNEAT controllers and whole generations")
     ctl.add_argument("--tasks", nargs="+", default=["3v2", "6v5"], type=lambda s: Task.parse(s).name)
     ctl.add_argument("--pop-size", type=int, default=150)
@@ -101,9 +128,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.what == "sim":
         if args.episodes < 1 or args.reference_episodes < 1 or args.repeats < 1:
             parser.error("--episodes, --reference-episodes and --repeats must be positive")
-        bench_sim(args.tasks, args.policies, args.episodes, args.reference_episodes, args.repeats, args.seed)
+        bench_sim(args.tasks, args.policies, args.episodes, args.reference_episodes, args.repeats, args.seed,
+                  regimes=tuple(args.regimes))
         if args.threads:
             bench_threads("3v2", args.episodes, args.seed)
+    elif args.what == "fidelity":
+        if args.episodes < 1:
+            parser.error("--episodes must be positive")
+        bench_fidelity(args.episodes, args.seed, args.turnover, args.tasks)
     elif args.what == "controllers":
         from kat.ne.bench import bench_controllers
 

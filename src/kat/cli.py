@@ -11,14 +11,18 @@ import yaml
 import kat
 
 
-def _sim_params(path: str | None):
-    """Simulator parameters from a YAML file: its ``sim:`` mapping, or the whole file when it has none."""
+def _sim_params(path: str | None, regime: str | None = None):
+    """Simulator parameters from a YAML file: its ``sim:`` mapping, or the whole file when it has none;
+    ``regime`` (when given) overrides the file's."""
     from kat.settings import load_sections
     from kat.sim import SimParams
 
     (whole,) = load_sections(path, (None,), "kat sim")
+    values = dict(whole.get("sim", whole))
+    if regime is not None:
+        values["regime"] = regime
     try:
-        return SimParams.from_dict(whole.get("sim", whole))
+        return SimParams.from_dict(values)
     except (TypeError, ValueError) as exc:
         raise SystemExit(f"kat: bad simulator parameters in {path}: {exc}") from None
 
@@ -39,13 +43,14 @@ def cmd_sim(args: argparse.Namespace) -> int:
         raise SystemExit("kat sim: --episodes must be at least 1")
     if args.seed < 0:
         raise SystemExit("kat sim: --seed must be non-negative")
-    params = _sim_params(args.params)
+    params = _sim_params(args.params, args.regime)
     workers = args.workers or default_workers()
     result = evaluate(task, policy, args.episodes, args.seed, params, workers=workers)
     frame = result.to_frame()
     hold = frame["hold_seconds"]
     ends = frame["end_reason"].value_counts().to_dict()
-    print(f"{task.name} {policy.name}: {len(frame)} episodes, seed {args.seed}")
+    print(f"{task.name} {policy.name}: {len(frame)} episodes, seed {args.seed}, regime {params.regime}, "
+          f"turnover {params.turnover_cycles}")
     print(f"  hold time  {hold.mean():.2f} s (sd {hold.std(ddof=1) if len(hold) > 1 else 0.0:.2f}, "
           f"median {hold.median():.1f})")
     print(f"  passes     {frame['passes'].mean():.2f} per episode")
@@ -115,6 +120,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="YAML file of simulator parameters (a mapping, or a config with 'sim:')")
     sim.add_argument("--workers", type=non_negative_int, default=0,
                      help="threads (default 0: all available cores)")
+    sim.add_argument("--regime", choices=("text", "released"),
+                     help="simulator behaviours (overrides the params file): kat's own or RoboCup#'s")
     sim.add_argument("--out", help="write the episodes to this Parquet file")
     sim.set_defaults(func=cmd_sim)
 

@@ -27,7 +27,7 @@ from typing import Any
 from kat.ne.settings import METHODS, NEAT_INPUTS, VARIANTS, NESettings
 from kat.policies.activations import NAMES as ACTIVATIONS
 from kat.policies.baselines import BASELINES
-from kat.sim.params import BEV_VALUES, NOISE_SHAPES, SimParams
+from kat.sim.params import BEV_VALUES, NOISE_SHAPES, REGIMES, TAKER_STARTS, SimParams
 from kat.sim.task import Task
 from kat.td.config import ALGORITHMS, SOURCE_EPISODES, TARGET_EPISODES, TERMINAL_REWARDS, TDConfig
 
@@ -330,6 +330,8 @@ SIM_RULES: dict[str, Rule] = {
     "mark_skip": NON_NEGATIVE,
     "horizon": COUNT,
     "bev_values": choice(BEV_VALUES),
+    "regime": choice(REGIMES),
+    "taker_start": choice(TAKER_STARTS),
 }
 
 SEEDS_ALLOWED = "a count >= 1 (seeds 0..n-1) or a non-empty list of distinct integers >= 0"

@@ -165,6 +165,8 @@ properties:
       mark_skip: {type: number, minimum: 0, description: default 3.0}
       horizon: {type: integer, minimum: 1, description: cycles of ball prediction for interception; default 32}
       bev_values: {enum: [thesis, released], description: "bird's-eye-view painting values; default 'thesis'"}
+      regime: {enum: [text, released], description: "simulator behaviours: kat's own ('text') or those of the thesis's released simulator RoboCup# ('released', docs/fidelity.md; also defaults player_noise false, noise_shape disc, pass_lead_cycles 4, taker_start outside); default 'text'"}
+      taker_start: {enum: [inside, outside], description: "takers start 0-3 m inside the field's fourth corner, or outside it in x as the released code placed them; default 'inside' ('outside' under regime released)"}
   baselines:
     description: fixed keeper policies evaluated in every task
     type: object
