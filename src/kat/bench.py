@@ -65,7 +65,7 @@ def bench_sim(tasks: list[str], policies: list[str], episodes: int, reference_ep
 
 
 def bench_fidelity(episodes: int, seed: int, turnover: int | None, tasks: list[str] | None,
-                   out=sys.stdout) -> list[dict]:
+                   workers: int = 1, out=sys.stdout) -> list[dict]:
     """kat's released regime beside the reference table of RoboCup# (ratio per cell)."""
     from kat.sim.fidelity import compare, fidelity_params, format_rows, reference_table
 
@@ -73,7 +73,7 @@ def bench_fidelity(episodes: int, seed: int, turnover: int | None, tasks: list[s
     meta = reference_table()
     print(f"released regime, turnover {params.turnover_cycles}, {episodes} episodes, seed {seed}; reference: "
           f"RoboCup# turnover {meta['turnover_cycles']}, {meta['episodes']} episodes per cell", file=out)
-    rows = compare(episodes, seed, tasks=tasks, params=params, workers=default_workers())
+    rows = compare(episodes, seed, tasks=tasks, params=params, workers=workers)
     print(format_rows(rows), file=out)
     worst = max(abs(r["ratio"] - 1.0) for r in rows)
     print(f"largest deviation of a mean: {worst:.1%}", file=out)
@@ -113,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     fid.add_argument("--seed", type=int, default=1)
     fid.add_argument("--turnover", type=int, default=None, help="default: the reference table's (5)")
     fid.add_argument("--tasks", nargs="+", default=None, type=lambda s: Task.parse(s).name)
+    fid.add_argument("--workers", type=int, default=1, help="threads (results do not depend on it)")
     ctl = sub.add_parser("controllers", help="compiled NEAT/HyperNEAT controllers and whole generations")
     ctl.add_argument("--tasks", nargs="+", default=["3v2", "6v5"], type=lambda s: Task.parse(s).name)
     ctl.add_argument("--pop-size", type=int, default=150)
@@ -135,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.what == "fidelity":
         if args.episodes < 1:
             parser.error("--episodes must be positive")
-        bench_fidelity(args.episodes, args.seed, args.turnover, args.tasks)
+        bench_fidelity(args.episodes, args.seed, args.turnover, args.tasks, max(1, args.workers))
     elif args.what == "controllers":
         from kat.ne.bench import bench_controllers
 

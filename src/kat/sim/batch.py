@@ -42,7 +42,9 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, epis
     """Play episodes ``episode_ids`` (each a stream index under ``seed``) to their end, episode e
     controlled by policy ``episode_policy[e]`` of the packed table; write the outputs per episode.
     When ``trace`` has rows, the first episode's world array is recorded there at the start of every
-    cycle and after the last one (``trace[t]``; at most ``trace.shape[0]`` rows)."""
+    cycle and after the last one (``trace[step]``; at most ``trace.shape[0]`` rows), and when
+    ``out_int`` has a fifth column the number of rows recorded goes there (the released regime's hold
+    time counts the referee's last check, so it can exceed the cycles played)."""
     n = n_keepers + n_takers
     released = prm[P_BEV] != 0.0
     world = np.zeros((n + 1, 6))
@@ -67,9 +69,11 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, epis
         stream_state_into(seed, episode_ids[e], rng)
         reset(world, counters, sums, rng, n_keepers, prm)
         tracing = e == 0 and trace.shape[0] > 0
+        step = 0
         while counters[C_END] == 0:
-            if tracing and counters[C_CYCLE] < trace.shape[0]:
-                trace[counters[C_CYCLE]] = world
+            if tracing and step < trace.shape[0]:
+                trace[step] = world
+            step += 1
             action = -1
             if begin_cycle(world, counters, sums, n_keepers, prm, tables, icyc):
                 h = counters[C_HOLDER]
@@ -82,8 +86,10 @@ def run_episodes(n_keepers: int, n_takers: int, prm: np.ndarray, seed: int, epis
                 action = decide(kind, pf, pi, full, view, bev, cells, n_keepers, n_takers, rng, work)
             finish_cycle(world, counters, n_keepers, prm, rng, tables, icyc, acc, inv, grid, order, action)
         t = counters[C_CYCLE]
-        if tracing and t < trace.shape[0]:
-            trace[t] = world
+        if tracing and step < trace.shape[0]:
+            trace[step] = world
+        if out_int.shape[1] > 4:
+            out_int[e, 4] = step + 1
         out_int[e, O_HOLD] = t
         out_int[e, O_PASSES] = counters[C_PASSES]
         out_int[e, O_DECISIONS] = counters[C_DECISIONS]
@@ -212,19 +218,20 @@ def default_workers() -> int:
 def trace_episode(task: Task | str, policy, seed: int, episode_index: int,
                   params: SimParams | None = None) -> tuple[np.ndarray, EpisodeResults]:
     """One episode with its world array (players then ball; x, y, vx, vy, body x, body y) at the start
-    of every cycle and after the last: shape (hold_cycles + 1, K + T + 1, 6)."""
+    of every cycle and after the last: shape (cycles played + 1, K + T + 1, 6), i.e. (hold_cycles + 1, ...)
+    in the text regime."""
     task = Task.parse(task)
     params = params or SimParams()
     table = _as_table(policy)
     trace = np.zeros((params.max_cycles + 1, task.n_players + 1, 6))
-    out_int = np.zeros((1, 4), dtype=np.int64)
+    out_int = np.zeros((1, 5), dtype=np.int64)
     out_float = np.zeros((1, 2))
     run_episodes(task.keepers, task.takers, params.to_array(), seed, np.array([episode_index]),
                  np.zeros(1, dtype=np.int64), table.kinds, table.f_off, table.floats, table.i_off,
                  table.ints, table.work, out_int, out_float, trace)
-    t = int(out_int[0, O_HOLD])
+    rows = int(out_int[0, 4])
     result = EpisodeResults(np.array([episode_index]), np.zeros(1, dtype=np.int64), out_int[:, O_HOLD].copy(),
                             out_int[:, O_PASSES].copy(), out_int[:, O_DECISIONS].copy(),
                             out_int[:, O_END].copy(), out_float[:, F_DISPERSION].copy(),
                             out_float[:, F_BALL_CENTRE].copy())
-    return trace[: t + 1].copy(), result
+    return trace[:rows].copy(), result

@@ -326,9 +326,59 @@ class ReferenceEpisode:
         self._ball_acc = Vec2(0.0, 0.0)
         self._dash: list[Vec2] = []
 
-        self._start()
+        self.released = params.regime == "released"
+        self._players = None
+        if self.released:
+            self._start_released()
+        else:
+            self._start()
 
     # ---- episode start ----
+
+    def _start_released(self) -> None:
+        """'Episode start' of the released regime: keeper i in slot (i + r) mod K, takers at the fourth
+        corner (outside in x with taker_start outside), ball at rest, uniform body directions."""
+        from kat.sim.reference_released import Players
+
+        rng, hw = self.rng, self.params.half_width
+        rot = rng.randint(self.K)
+        pos: list[Vec2] = []
+        for i in range(self.K):
+            slot = (i + rot) % self.K
+            if slot == 0:
+                x = -hw + rng.uniform(0.0, 3.0)
+                y = -hw + rng.uniform(0.0, 3.0)
+            elif slot == 1:
+                x = hw - rng.uniform(0.0, 3.0)
+                y = -hw + rng.uniform(0.0, 3.0)
+            elif slot == 2:
+                x = hw - rng.uniform(0.0, 3.0)
+                y = hw - rng.uniform(0.0, 3.0)
+            else:
+                x = rng.uniform(-1.0, 1.0)
+                y = rng.uniform(-1.0, 1.0)
+            pos.append(Vec2(x, y))
+        outside = self.params.taker_start == "outside"
+        for _ in range(self.T):
+            u = rng.uniform(0.0, 3.0)
+            y = hw - rng.uniform(0.0, 3.0)
+            pos.append(Vec2(-hw - u if outside else -hw + u, y))
+        self.pos = pos
+        self.vel = [Vec2(0.0, 0.0) for _ in range(self.n)]
+        self.ball = Vec2(-hw + 4.0, -hw + 4.0)
+        self.ball_vel = Vec2(0.0, 0.0)
+        body = []
+        for _ in range(self.n):
+            while True:
+                u1 = rng.uniform(-1.0, 1.0)
+                u2 = rng.uniform(-1.0, 1.0)
+                sq = u1 * u1 + u2 * u2
+                if 0.0 < sq <= 1.0:
+                    break
+            r = math.sqrt(sq)
+            body.append(Vec2(u1 / r, u2 / r))
+        self.body = body
+        self._players = Players(self)
 
     def _start(self) -> None:
         """'Episode start': corner rotation, keeper and taker placement, ball at rest, facing the ball."""
@@ -347,10 +397,11 @@ class ReferenceEpisode:
             x = rng.uniform(-1.0, 1.0)
             y = rng.uniform(-1.0, 1.0)
             pos.append(Vec2(x, y))
+        outside = self.params.taker_start == "outside"
         for _ in range(self.T):
-            x = -hw + rng.uniform(0.0, 3.0)
+            u = rng.uniform(0.0, 3.0)
             y = hw - rng.uniform(0.0, 3.0)
-            pos.append(Vec2(x, y))
+            pos.append(Vec2(-hw - u if outside else -hw + u, y))
         self.pos = pos
         self.vel = [Vec2(0.0, 0.0) for _ in range(self.n)]
         self.ball = Vec2(-hw + 4.0, -hw + 4.0)
@@ -451,7 +502,7 @@ class ReferenceEpisode:
         best, best_d = -1, math.inf
         for i in players:
             w = self.ball - self.pos[i]
-            if w.norm2() <= kd2:
+            if w.norm2() < kd2 or (w.norm2() == kd2 and not self.released):
                 d = w.norm()
                 if d < best_d:
                     best, best_d = i, d
@@ -493,6 +544,9 @@ class ReferenceEpisode:
                 raise ValueError(f"a decision in 0..{self.K - 1} is needed, got {action!r}")
             action = int(action)
         self._begun = False
+        if self.released:
+            self._finish_released(action)
+            return
         self._ball_acc = Vec2(0.0, 0.0)
         self._dash = [Vec2(0.0, 0.0) for _ in range(self.n)]
         self._keeper_commands(action)
@@ -500,6 +554,85 @@ class ReferenceEpisode:
         self._move()
         self._collide()
         self._referee()
+
+    def _finish_released(self, action: int | None) -> None:
+        """Steps 4-8 of the released regime: every player's first command, the server's movement,
+        its collisions, the referee."""
+        h = self._holder
+        target = -1
+        if h >= 0:
+            if not self._needs_decision:
+                target = self.pending[1]
+                self.pending = (self.pending[0], self.pending[1], self.t)
+            else:
+                self.decisions += 1
+                if action > 0:
+                    mates = _sorted_by_distance(self.pos, [k for k in range(self.K) if k != h], self.pos[h])
+                    target = mates[action - 1]
+                    self.passes += 1
+                    self.pending = (h, target, self.t)
+        players = self._players
+        players.commands(h, target)
+        p = self.params
+        for i in range(self.n):
+            if players.new_body[i] is not None:
+                self.body[i] = Vec2(*players.new_body[i])
+            v = self.vel[i]
+            ax, ay = players.acc[i]
+            if ax != 0.0 or ay != 0.0:
+                v = (v + Vec2(ax, ay).scaled_to_max(p.player_accel_max)).scaled_to_max(p.player_speed_max)
+            if p.player_noise:
+                v = v + self._disc(p.player_rand * v.norm())
+            self.pos[i] = self.pos[i] + v
+            self.vel[i] = v * p.player_decay
+        vb = self.ball_vel
+        ax, ay = players.ball_acc
+        if ax != 0.0 or ay != 0.0:
+            vb = (vb + Vec2(ax, ay).scaled_to_max(p.ball_accel_max)).scaled_to_max(p.ball_speed_max)
+        if p.ball_rand > 0.0:
+            vb = vb + self._disc(p.ball_rand * vb.norm())
+        self.ball = self.ball + vb
+        self.ball_vel = vb * p.ball_decay
+        self._collide_released()
+        self._referee()
+
+    def _collide_released(self) -> None:
+        """Up to 10 rounds: every overlapping pair (ball-player, then player-player) pushed apart from
+        its midpoint to touching distance, each object to the mean of its new positions; -0.1 x the
+        velocity of every object that collided."""
+        ps, bs = self.params.player_size, self.params.ball_size
+        objects = self.pos + [self.ball]
+        sizes = [ps] * self.n + [bs]
+        collided = [False] * (self.n + 1)
+        pairs = [(self.n, i) for i in range(self.n)] + [(i, j) for i in range(self.n - 1)
+                                                        for j in range(i + 1, self.n)]
+        for _ in range(10):
+            sums = [[0.0, 0.0, 0] for _ in range(self.n + 1)]
+            col = False
+            for a, b in pairs:
+                if _dist(objects[a], objects[b]) < sizes[a] + sizes[b]:
+                    col = True
+                    mid = Vec2(0.5 * (objects[a].x + objects[b].x), 0.5 * (objects[a].y + objects[b].y))
+                    e = objects[a] - mid
+                    e = e / e.norm()
+                    r = 0.5 * (sizes[a] + sizes[b]) + 1e-10
+                    for k, sign in ((a, 1.0), (b, -1.0)):
+                        sums[k][0] += mid.x + sign * e.x * r
+                        sums[k][1] += mid.y + sign * e.y * r
+                        sums[k][2] += 1
+            for k in range(self.n + 1):
+                if sums[k][2]:
+                    objects[k] = Vec2(sums[k][0] / sums[k][2], sums[k][1] / sums[k][2])
+                    collided[k] = True
+            if not col:
+                break
+        self.pos = objects[: self.n]
+        self.ball = objects[self.n]
+        for i in range(self.n):
+            if collided[i]:
+                self.vel[i] = self.vel[i] * -0.1
+        if collided[self.n]:
+            self.ball_vel = self.ball_vel * -0.1
 
     def _keeper_commands(self, action: int | None) -> None:
         """Step 4."""
@@ -599,15 +732,22 @@ class ReferenceEpisode:
         self.t += 1
         hw = p.half_width
         if abs(self.ball.x) >= hw or abs(self.ball.y) >= hw:
+            if self.released:
+                self.t += 1  # RoboCup#'s referee sees it at the start of the next step, which counts
             self._end(END_OUT_OF_BOUNDS)
             return
         kd2 = self.KD * self.KD
-        near = [(self.ball - self.pos[i]).norm2() <= kd2 for i in range(self.n)]
+        if self.released:
+            near = [(self.ball - self.pos[i]).norm2() < kd2 for i in range(self.n)]
+        else:
+            near = [(self.ball - self.pos[i]).norm2() <= kd2 for i in range(self.n)]
         if any(near[self.K :]):
             self.turnover += 1
         elif any(near[: self.K]):
             self.turnover = 0
         if self.turnover >= p.turnover_cycles:
+            if self.released:
+                self.t += 2  # the count is seen in this step's check, the end in the next one's
             self._end(END_TURNOVER)
         elif self.t >= p.max_cycles:
             self._end(END_CAP)
