@@ -116,6 +116,8 @@ CASES = [
     C("max-cycles-zero", [("sim.max_cycles", 0)], ["sim.max_cycles: 0", "an integer >= 1"]),
     C("unknown-noise-shape", [("sim.noise_shape", "circle")],
       ['sim.noise_shape: "circle"', "one of square, disc"]),
+    C("unknown-regime", [("sim.regime", "rcssserver")],
+      ['sim.regime: "rcssserver"', "one of text, released"]),
     C("baseline-episodes-zero", [("baselines.episodes", 0)], ["baselines.episodes: 0", "an integer >= 1"]),
     C("unknown-baseline-policy", [("baselines.policies", ["hold", "greedy"])],
       ['baselines.policies[1]: "greedy"', "one of hold, random, handcoded"]),

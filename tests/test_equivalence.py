@@ -24,6 +24,16 @@ CASES = [
     ("5v4", "handcoded", SimParams.released("hyperneat")),
     ("4v3", "random", SimParams(noise_shape="disc", turnover_cycles=10, max_cycles=60)),
 ]
+# the released regime (RoboCup#'s behaviours, kat.sim.released / kat.sim.reference_released)
+RELEASED_CASES = [
+    ("3v2", "hold", SimParams.of_regime("released", turnover_cycles=5)),
+    ("3v2", "handcoded", SimParams.of_regime("released", turnover_cycles=5)),
+    ("4v3", "random", SimParams.of_regime("released", turnover_cycles=20)),
+    ("6v5", "handcoded", SimParams.of_regime("released", turnover_cycles=5)),
+    ("5v3", "random", SimParams.of_regime("released", turnover_cycles=5, player_noise=True,
+                                          taker_start="inside", max_cycles=60)),
+]
+CASES = CASES + RELEASED_CASES
 
 
 @pytest.mark.parametrize("task,policy,params", CASES)

@@ -26,8 +26,8 @@ def bench_sim(tasks: list[str], policies: list[str], episodes: int, reference_ep
     """Compiled kernel versus reference, per regime, task and policy, on one core. Returns the rows
     printed; with several regimes, each regime's kernel speed is also given relative to the first's."""
     rows = []
-    header = (f"{'regime':<9} {'task':<5} {'policy':<10} {'kernel cyc/s':>13} {'kernel ep/s':>12} "
-              f"{'ref cyc/s':>10} {'ratio':>7} {'hold s':>7} {'passes':>7} {'episodes':>9} "
+    header = (f"{'task':<5} {'policy':<10} {'kernel cyc/s':>13} {'kernel ep/s':>12} "
+              f"{'ref cyc/s':>10} {'ratio':>7} {'hold s':>7} {'passes':>7} {'episodes':>9} {'regime':>9} "
               f"{'vs ' + regimes[0]:>9}")
     print(header, file=out)
     first: dict[tuple[str, str], float] = {}
@@ -57,10 +57,10 @@ def bench_sim(tasks: list[str], policies: list[str], episodes: int, reference_ep
         first.setdefault((task.name, policy), row["kernel_cycles_per_s"])
         row["vs_first_regime"] = row["kernel_cycles_per_s"] / first[(task.name, policy)]
         rows.append(row)
-        print(f"{regime:<9} {task.name:<5} {policy:<10} {row['kernel_cycles_per_s']:>13,.0f} "
+        print(f"{task.name:<5} {policy:<10} {row['kernel_cycles_per_s']:>13,.0f} "
               f"{row['kernel_episodes_per_s']:>12,.0f} {row['reference_cycles_per_s']:>10,.0f} "
               f"{row['ratio']:>6.0f}x {row['mean_hold_s']:>7.2f} {row['mean_passes']:>7.2f} "
-              f"{episodes:>9} {row['vs_first_regime']:>8.1%}", file=out, flush=True)
+              f"{episodes:>9} {regime:>9} {row['vs_first_regime']:>8.1%}", file=out, flush=True)
     return rows
 
 
