@@ -35,10 +35,15 @@ td:                      # Table 5.4; §5.3/§5.4 run lengths
   target_episodes: 15000
 
 sim:
-  turnover_cycles: 4
+  # The thesis's numbers come from its released simulator, RoboCup#: the released regime follows its
+  # behaviours (docs/fidelity.md, "The released regime"); `regime: text` is kat's own simulator.
+  # One turnover for every method: 20 cycles, the released NEAT and RL programs' value (the HyperNEAT
+  # program used 5: `turnover_cycles: 5`); the choice and its evidence are in docs/fidelity.md.
+  regime: released
+  turnover_cycles: 20
   max_cycles: 4500
-  player_noise: true
-  noise_shape: square
+  player_noise: false
+  noise_shape: disc
   bev_values: thesis
 
 baselines:

@@ -6,6 +6,7 @@ from pathlib import Path
 from kat.analysis.catalogue import write_claims
 from kat.analysis.data import StudyData
 from kat.provenance import record_outputs
+from kat.sim.params import SimParams
 
 sm = snakemake  # noqa: F821
 start = time.time()
@@ -13,7 +14,7 @@ data = StudyData.load(Path(sm.input.runs_parquet).parent)
 prov = sm.params.provenance
 context = (f"Computed from `{Path(sm.input.runs_parquet).parent}` ({sm.params.seeds} runs per cell), kat "
            f"commit {prov['commit']}{' (uncommitted changes)' if prov['dirty'] else ''}, config digest "
-           f"{prov['config_digest']}.")
+           f"{prov['config_digest']}; {SimParams.from_dict(sm.config.get('sim')).label()}.")
 written = write_claims(data, sm.output.md, sm.output.csv, context)
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 record_outputs(list(sm.output), sm.rule, {}, study_config, list(sm.input), start, time.time())

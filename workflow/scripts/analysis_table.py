@@ -6,11 +6,13 @@ from pathlib import Path
 from kat.analysis.catalogue import write_table_files
 from kat.analysis.data import StudyData
 from kat.provenance import record_outputs
+from kat.sim.params import SimParams
 
 sm = snakemake  # noqa: F821
 start = time.time()
 data = StudyData.load(Path(sm.input.runs_parquet).parent)
-written = write_table_files(data, sm.params.table_id, Path(sm.output.csv).parent)
+note = f"Produced with the {SimParams.from_dict(sm.config.get('sim')).label()}."
+written = write_table_files(data, sm.params.table_id, Path(sm.output.csv).parent, note)
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 record_outputs(list(sm.output), sm.rule, {"table": sm.params.table_id}, study_config, list(sm.input), start,
                time.time())

@@ -106,9 +106,12 @@ def describe_table(table_id: str) -> str:
     return f"Cohen's d of {measure} in {task_label(task)}, with transfer (rows) against without (columns)"
 
 
-def write_table_files(data: StudyData, table_id: str, out_dir: str | Path) -> list[Path]:
-    """Build one table and write its four files."""
+def write_table_files(data: StudyData, table_id: str, out_dir: str | Path, note: str = "") -> list[Path]:
+    """Build one table and write its four files; ``note`` (e.g. the simulator regime and turnover) is
+    appended to its caption."""
     (table,) = build_tables(data, [table_id])
+    if note:
+        table.caption = f"{table.caption} {note}".strip()
     return write_table(table, out_dir, thesis_table(table_id) if published(table_id) else None)
 
 

@@ -118,6 +118,10 @@ class SimParams:
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
 
+    def label(self) -> str:
+        """What table captions and reports name: the regime and the turnover that produced them."""
+        return f"simulator regime '{self.regime}', turnover {self.turnover_cycles} cycles"
+
     @property
     def kickable_distance(self) -> float:
         return self.player_size + self.kickable_margin + self.ball_size
