@@ -61,3 +61,17 @@ def test_released_takers_start_outside_and_episodes_are_deterministic():
     c = evaluate("4v3", "random", 20, 5, params, first_episode=20)
     np.testing.assert_array_equal(a.hold_cycles, b.hold_cycles)
     np.testing.assert_array_equal(a.hold_cycles[20:], c.hold_cycles)
+
+
+def test_kat_sim_takes_the_regime(tmp_path, capsys):
+    from kat.cli import main
+    from kat.io import read_parquet_metadata
+
+    params = tmp_path / "p.yaml"
+    params.write_text("sim:\n  turnover_cycles: 5\n")
+    out = tmp_path / "eps.parquet"
+    assert main(["sim", "--task", "3v2", "--policy", "hold", "--episodes", "20", "--seed", "1",
+                 "--workers", "1", "--params", str(params), "--regime", "released", "--out", str(out)]) == 0
+    assert "regime released, turnover 5" in capsys.readouterr().out
+    sim = read_parquet_metadata(out)["sim"]
+    assert sim["regime"] == "released" and sim["turnover_cycles"] == 5 and sim["player_noise"] is False
