@@ -97,7 +97,14 @@ def main(argv: list[str] | None = None) -> int:
     td.add_argument("--episodes", type=int, default=3000, help="learning episodes per measurement")
     td.add_argument("--repeats", type=int, default=3, help="timings per task; the best is shown")
     td.add_argument("--seed", type=int, default=0)
+    from kat.ne.learning_bench import add_parser as add_learning_parser
+
+    add_learning_parser(sub)
     args = parser.parse_args(argv)
+    if args.what == "learning":
+        from kat.ne.learning_bench import main_learning
+
+        return main_learning(args)
     if args.what == "sim":
         if args.episodes < 1 or args.reference_episodes < 1 or args.repeats < 1:
             parser.error("--episodes, --reference-episodes and --repeats must be positive")

@@ -13,6 +13,7 @@ from pathlib import Path
 import neat
 from neat.reproduction import DefaultReproduction
 
+from kat.ne.mutation import KatGenome, MutationScheme
 from kat.ne.settings import NESettings
 from kat.policies.activations import register_thesis_activations
 
@@ -108,7 +109,7 @@ def config_sections(settings: NESettings, genome: dict) -> dict[str, dict]:
             "reset_on_extinction": True,
             "no_fitness_termination": True,
         },
-        "DefaultGenome": genome,
+        KatGenome.__name__: genome,  # neat-python reads the section named after the genome class
         "DefaultSpeciesSet": {"compatibility_threshold": settings.compatibility_threshold},
         "DefaultStagnation": {
             "species_fitness_func": "max",
@@ -139,16 +140,36 @@ def write_config_file(sections: dict[str, dict], path: Path) -> Path:
     return path
 
 
-def make_config(settings: NESettings, genome: dict) -> neat.Config:
+def cppn_overrides(settings: NESettings) -> dict:
+    """CPPN [DefaultGenome] keys that follow from the CPPN mutation and initialisation settings."""
+    out = {}
+    if settings.cppn_mutation == "per_offspring":  # the released HyperNEAT pack's roulette (kat.ne.mutation)
+        out.update(conn_add_prob=settings.cppn_conn_add_prob, conn_delete_prob=settings.cppn_conn_delete_prob)
+    if settings.cppn_weight_init == "uniform":  # U(-h, h): neat-python's uniform is mean +- 2 stdev, clamped
+        half = settings.weight_max / 2.0
+        out.update(weight_init_type="uniform", weight_init_stdev=half, bias_init_type="uniform",
+                   bias_init_stdev=half)
+    return out
+
+
+def mutation_scheme(method: str, settings: NESettings) -> MutationScheme:
+    """The mutation scheme of a method's genomes (``neat_mutation`` or ``cppn_mutation``)."""
+    mode = settings.neat_mutation if method == "neat" else settings.cppn_mutation
+    return MutationScheme(mode, settings.offspring_weight_prob, settings.asexual_prob)
+
+
+def make_config(settings: NESettings, genome: dict, mutation: MutationScheme | None = None) -> neat.Config:
     """A neat-python Config for the given [DefaultGenome] section, with the thesis's CPPN functions
-    registered and species sizes capped."""
+    registered, species sizes capped and genomes mutated by ``mutation`` (default: neat-python's
+    per-gene mutation)."""
     sections = config_sections(settings, genome)
     with tempfile.TemporaryDirectory() as tmp:
         path = write_config_file(sections, Path(tmp) / "neat.ini")
         config = neat.Config(
-            neat.DefaultGenome, CappedReproduction, neat.DefaultSpeciesSet, neat.DefaultStagnation, str(path)
+            KatGenome, CappedReproduction, neat.DefaultSpeciesSet, neat.DefaultStagnation, str(path)
         )
     register_thesis_activations(config.genome_config)
+    config.genome_config.kat_mutation = mutation or MutationScheme()
     CappedReproduction.max_species_size = settings.max_species_size
     config.kat_sections = sections
     return config

@@ -30,7 +30,7 @@ from kat.io import atomic_path, write_parquet
 from kat.ne.complexity import complexity
 from kat.ne.controllers import neat_io, neat_policy
 from kat.ne.evaluation import evaluate_policies
-from kat.ne.neat_config import genome_section, make_config
+from kat.ne.neat_config import cppn_overrides, genome_section, make_config, mutation_scheme
 from kat.ne.settings import NESettings, check_method_variant
 from kat.ne.species_control import SpeciesControl
 from kat.ne.transfer import map_population
@@ -123,7 +123,7 @@ def genome_config_section(method: str, settings: NESettings, task: Task) -> dict
     from kat.policies.substrate import cppn_genome_section
 
     ours = genome_section(settings, 5, 2, "thesis_identity")
-    return cppn_genome_section({k: ours[k] for k in _SHARED_GENOME_KEYS})
+    return cppn_genome_section({k: ours[k] for k in _SHARED_GENOME_KEYS} | cppn_overrides(settings))
 
 
 def controller(method: str, settings: NESettings, task: Task, genome_config):
@@ -144,7 +144,7 @@ def _innovation_and_node_maxima(genomes) -> tuple[int, int]:
 def _population(spec: RunSpec, config, initial: SavedPopulation | None) -> neat.Population:
     if initial is None:
         population = neat.Population(config, seed=spec.seed)
-        if spec.method == "hyperneat":
+        if spec.method == "hyperneat" and spec.settings.cppn_leo_seed:
             from kat.policies.substrate import seed_population
 
             seed_population(population)
@@ -236,7 +236,8 @@ def evolve(
     existing checkpoint of the same run is resumed; the result is the same either way."""
     settings = spec.settings
     task = Task.parse(spec.task)
-    config = make_config(settings, genome_config_section(spec.method, settings, task))
+    config = make_config(settings, genome_config_section(spec.method, settings, task),
+                         mutation_scheme(spec.method, settings))
     population = _population(spec, config, initial)
     archive = None
     if spec.variant != "os":

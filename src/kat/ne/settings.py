@@ -10,6 +10,8 @@ from kat.settings import from_mapping
 METHODS = ("neat", "hyperneat")
 VARIANTS = ("os", "ns", "ons", "gns", "ogn")
 NEAT_INPUTS = ("fixed13", "full")
+MUTATION_MODES = ("per_gene", "per_offspring")
+WEIGHT_INITS = ("gaussian", "uniform")
 
 
 @dataclass(frozen=True)
@@ -29,6 +31,18 @@ class NESettings:
     bias_mutate_rate: float = 0.05
     conn_add_prob: float = 0.1
     node_add_prob: float = 0.05
+    # how children are mutated (kat.ne.mutation): "per_gene" (neat-python: weight_mutate_rate per weight)
+    # or "per_offspring" (the released HyperNEAT pack: one mutation per asexual child, drawn by roulette)
+    neat_mutation: str = "per_gene"
+    cppn_mutation: str = "per_offspring"
+    offspring_weight_prob: float = 0.8  # Mutation.xml MutateWeights (roulette share, per offspring)
+    asexual_prob: float = 0.75  # Reproduction.xml AsexualProbability
+    cppn_conn_add_prob: float = 0.15  # Mutation.xml AddConnection (used by per_offspring CPPNs)
+    cppn_conn_delete_prob: float = 0.05  # Mutation.xml DeleteConnection (used by per_offspring CPPNs)
+    # initial CPPNs: weights and biases N(0, 1) ("gaussian") or U(-5, 5) ("uniform": RandomizeWeights of
+    # the released pack); the LEO locality seed of kat.policies.substrate.add_leo_seed on or off
+    cppn_weight_init: str = "gaussian"
+    cppn_leo_seed: bool = True
     # selection and speciation (Table 4.4)
     survival_threshold: float = 0.2
     elitism: int = 1
@@ -88,6 +102,10 @@ class NESettings:
             "rho",
             "prune_conn_delete_prob",
             "prune_node_delete_prob",
+            "offspring_weight_prob",
+            "asexual_prob",
+            "cppn_conn_add_prob",
+            "cppn_conn_delete_prob",
         )
         for name in probabilities:
             if not 0.0 <= float(getattr(self, name)) <= 1.0:
@@ -102,6 +120,13 @@ class NESettings:
             raise ValueError(
                 f"ne.max_species x ne.max_species_size ({self.max_species} x {self.max_species_size}) cannot "
                 f"hold ne.pop_size {self.pop_size}"
+            )
+        for name in ("neat_mutation", "cppn_mutation"):
+            if getattr(self, name) not in MUTATION_MODES:
+                raise ValueError(f"ne.{name} must be one of {MUTATION_MODES}, got {getattr(self, name)!r}")
+        if self.cppn_weight_init not in WEIGHT_INITS:
+            raise ValueError(
+                f"ne.cppn_weight_init must be one of {WEIGHT_INITS}, got {self.cppn_weight_init!r}"
             )
         if self.neat_inputs not in NEAT_INPUTS:
             raise ValueError(f"ne.neat_inputs must be one of {NEAT_INPUTS}, got {self.neat_inputs!r}")

@@ -1,0 +1,200 @@
+"""The learning diagnostics of docs/learning.md: ``python -m kat.ne.diagnose <experiment> [options]``.
+
+Each experiment prints its numbers; docs/learning.md quotes them with the command line. One core
+(set NUMBA_NUM_THREADS=1); the simulator regime is ``--regime released-neat`` (turnover 20) or
+``released-hyperneat`` (turnover 5), the values of the released C# programs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from kat.ne.diagnostics import action_profile, replication
+from kat.ne.neat_config import make_config, mutation_scheme
+from kat.ne.run import RunSpec, controller, evolve, genome_config_section
+from kat.ne.settings import NESettings
+from kat.sim.params import SimParams
+from kat.sim.task import Task
+
+REGIMES = {
+    "released-neat": lambda: SimParams.released("neat"),
+    "released-hyperneat": lambda: SimParams.released("hyperneat"),
+    "default": SimParams,
+}
+
+
+def _value(key: str, text: str):
+    """An ne setting's value from text, typed like its default."""
+    default = getattr(NESettings(), key)
+    if isinstance(default, bool):
+        return text.lower() in ("1", "true", "yes")
+    return text if isinstance(default, str) else type(default)(text)
+
+
+def _settings(args, **extra) -> NESettings:
+    values = {"pop_size": args.pop, "trials": args.trials}
+    for item in args.set or []:
+        key, _, text = item.partition("=")
+        values[key] = _value(key, text)
+    values.update(extra)
+    return NESettings(**values)
+
+
+def _policies(method: str, settings: NESettings, task: Task, genomes) -> list:
+    section = genome_config_section(method, settings, task)
+    config = make_config(settings, section, mutation_scheme(method, settings))
+    to_policy = controller(method, settings, task, config.genome_config)
+    return [to_policy(g) for g in genomes]
+
+
+def _print_summary(label: str, summary: dict) -> None:
+    s = summary
+    print(f"{label:<34} n={s['policies']:>4}  always-hold {s['always_hold']:>4}  always-pass "
+          f"{s['always_pass']:>4}  mixed {s['mixed']:>4}  median pass share {s['pass_share_median']:.3f}  "
+          f"hold mean {s['hold_s_mean']:.2f} s  max {s['hold_s_max']:.2f} s", flush=True)
+
+
+def cmd_actions(args) -> None:
+    """Action distribution of a population's controllers, at generation 1 and after evolution."""
+    sim = REGIMES[args.regime]()
+    settings = _settings(args)
+    for method in args.methods:
+        spec = RunSpec(method, args.variant, args.task, args.seed, 1, settings, sim)
+        first = evolve(spec, progress=None)
+        task = Task.parse(args.task)
+        pols = _policies(method, settings, task, list(first.population.genomes.values()))
+        prof = action_profile(pols, task, sim, args.episodes, args.seed, first_episode=10**6)
+        _print_summary(f"{method} {args.task} generation 1", prof.summary())
+        spec = RunSpec(method, args.variant, args.task, args.seed, args.generations, settings, sim)
+        last = evolve(spec, progress=None)
+        pols = _policies(method, settings, task, list(last.population.genomes.values()))
+        prof = action_profile(pols, task, sim, args.episodes, args.seed, first_episode=10**6)
+        _print_summary(f"{method} {args.task} generation {args.generations}", prof.summary())
+        if args.target:
+            target = Task.parse(args.target)
+            pols = _policies(method, settings, target, list(last.population.genomes.values()))
+            prof = action_profile(pols, target, sim, args.episodes, args.seed, first_episode=10**6)
+            _print_summary(f"{method} same population in {args.target}", prof.summary())
+
+
+def cmd_replicate(args) -> None:
+    """Fitness noise: does the best-of-generation's ``trials``-episode mean replicate on fresh episodes?"""
+    from kat.ne.evaluation import trial_indices
+
+    sim = REGIMES[args.regime]()
+    settings = _settings(args)
+    task = Task.parse(args.task)
+    rows = []
+    for method in args.methods:
+        for seed in range(args.seed, args.seed + args.seeds):
+            spec = RunSpec(method, args.variant, args.task, seed, args.generations, settings, sim)
+            res = evolve(spec, progress=None)
+            genomes = list(res.population.genomes.values())  # the last generation, as it was evaluated
+            pols = _policies(method, settings, task, genomes)
+            g = args.generations - 1
+            r = replication(pols, task, sim, settings.trials, seed, int(trial_indices(g, settings.trials)[0]),
+                            10**6, args.fresh)
+            rows.append((method, seed, r))
+            print(f"{method} seed {seed} gen {args.generations}: best seen {r['seen_best_s']:.2f} s -> "
+                  f"fresh {r['fresh_of_seen_best_s']:.2f} s (rank {r['rank_of_seen_best_on_fresh']} of "
+                  f"{len(pols)} on fresh; fresh best {r['fresh_best_s']:.2f}, fresh mean "
+                  f"{r['fresh_mean_s']:.2f}); "
+                  f"spearman {r['spearman']:.2f}", flush=True)
+    for method in args.methods:
+        sel = [r for m, _, r in rows if m == method]
+        drop = np.array([r["seen_best_s"] - r["fresh_of_seen_best_s"] for r in sel])
+        top_n = max(1, round(0.1 * settings.pop_size))
+        top = np.array([r["rank_of_seen_best_on_fresh"] < top_n for r in sel])
+        print(f"{method}: mean optimism of the best (seen - fresh) {drop.mean():.2f} s; best stays in the "
+              f"fresh top 10 % in {top.sum()} of {len(sel)} runs; mean spearman "
+              f"{np.mean([r['spearman'] for r in sel]):.2f}", flush=True)
+
+
+def _parse_arm(text: str) -> tuple[str, dict]:
+    name, _, body = text.partition(":")
+    changes = {}
+    for item in filter(None, body.split(",")):
+        key, _, text = item.partition("=")
+        changes[key] = _value(key, text)
+    return name, changes
+
+
+def cmd_search(args) -> None:
+    """What the search can move: the same runs under different settings ("arms"), several seeds each;
+    per run the generation-1 and final best (as selection saw them) and the final generation's best
+    re-played on ``--fresh`` new episodes."""
+    from kat.ne.evaluation import trial_indices
+
+    sim = REGIMES[args.regime]()
+    task = Task.parse(args.task)
+    for arm in args.arms:
+        name, changes = _parse_arm(arm)
+        settings = _settings(args, **changes)
+        first, last, fresh, complexity = [], [], [], []
+        for seed in range(args.seed, args.seed + args.seeds):
+            for method in args.methods:
+                spec = RunSpec(method, args.variant, args.task, seed, args.generations, settings, sim)
+                res = evolve(spec, progress=None)
+                gens = res.generations
+                genomes = list(res.population.genomes.values())
+                pols = _policies(method, settings, task, genomes)
+                g = args.generations - 1
+                r = replication(pols, task, sim, settings.trials, seed,
+                                int(trial_indices(g, settings.trials)[0]), 10**6, args.fresh)
+                first.append(gens["max_objective_s"].iloc[0])
+                last.append(gens["max_objective_s"].iloc[-1])
+                fresh.append(r["fresh_of_seen_best_s"])
+                complexity.append(gens["mean_complexity"].iloc[-1])
+                print(f"  {name:<14} {method} seed {seed}: gen-1 max {first[-1]:.2f} s, final max "
+                      f"{last[-1]:.2f} s, final best on {args.fresh} fresh episodes {fresh[-1]:.2f} s, "
+                      f"fresh population mean "
+                      f"{r['fresh_mean_s']:.2f} s, mean complexity {complexity[-1]:.1f}", flush=True)
+        print(f"{name:<14} gen-1 max {np.mean(first):.2f}  final max {np.mean(last):.2f}  final best fresh "
+              f"{np.mean(fresh):.2f} +- {np.std(fresh):.2f} s  complexity {np.mean(complexity):.1f}  "
+              f"({len(fresh)} runs)", flush=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m kat.ne.diagnose", description=__doc__)
+    sub = parser.add_subparsers(dest="experiment", required=True)
+
+    def common(p):
+        p.add_argument("--regime", choices=sorted(REGIMES), default="released-hyperneat")
+        p.add_argument("--methods", nargs="+", default=["hyperneat", "neat"])
+        p.add_argument("--variant", default="ons")
+        p.add_argument("--task", default="3v2")
+        p.add_argument("--pop", type=int, default=100)
+        p.add_argument("--trials", type=int, default=20)
+        p.add_argument("--generations", type=int, default=10)
+        p.add_argument("--seed", type=int, default=0)
+        p.add_argument("--set", action="append", help="ne setting override key=value (repeatable)")
+
+    a = sub.add_parser("actions", help="hold/pass distribution of a population's controllers")
+    common(a)
+    a.add_argument("--episodes", type=int, default=30)
+    a.add_argument("--target", default=None, help="also profile the final population in this task")
+    a.set_defaults(func=cmd_actions)
+
+    r = sub.add_parser("replicate", help="does the best-of-generation fitness replicate on fresh trials?")
+    common(r)
+    r.add_argument("--seeds", type=int, default=3)
+    r.add_argument("--fresh", type=int, default=200)
+    r.set_defaults(func=cmd_replicate)
+
+    s = sub.add_parser("search", help="compare settings arms (name:key=value,...) over seeds")
+    common(s)
+    s.add_argument("--arms", nargs="+", required=True)
+    s.add_argument("--seeds", type=int, default=3)
+    s.add_argument("--fresh", type=int, default=100)
+    s.set_defaults(func=cmd_search)
+
+    args = parser.parse_args(argv)
+    args.func(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,78 @@
+"""Diagnostics of learning (docs/learning.md): what a population's controllers do, and how noisy its
+fitness is. Every function is a pure function of its arguments (seeded), so each number in
+docs/learning.md is reproducible with ``python -m kat.ne.diagnose ...``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kat.policies.table import Policy, PolicyTable
+from kat.sim.batch import evaluate
+from kat.sim.params import SimParams
+from kat.sim.task import Task
+
+
+@dataclass(frozen=True)
+class ActionProfile:
+    """Per-policy means over the same episodes: hold seconds and the share of decisions that pass."""
+
+    hold_seconds: np.ndarray
+    pass_share: np.ndarray
+
+    def summary(self, lo: float = 0.02, hi: float = 0.98) -> dict:
+        """How many policies (almost) always hold, (almost) always pass, or mix."""
+        p = self.pass_share
+        return {
+            "policies": int(p.size),
+            "always_hold": int((p <= lo).sum()),
+            "always_pass": int((p >= hi).sum()),
+            "mixed": int(((p > lo) & (p < hi)).sum()),
+            "pass_share_median": float(np.median(p)) if p.size else float("nan"),
+            "hold_s_mean": float(self.hold_seconds.mean()) if p.size else float("nan"),
+            "hold_s_max": float(self.hold_seconds.max()) if p.size else float("nan"),
+        }
+
+
+def action_profile(policies: list[Policy], task: Task | str, sim: SimParams, episodes: int, seed: int,
+                   first_episode: int = 0, chunk: int = 25) -> ActionProfile:
+    """Play ``episodes`` common start positions per policy; return hold time and pass share per policy."""
+    task = Task.parse(task)
+    starts = first_episode + np.arange(episodes, dtype=np.int64)
+    holds, shares = [], []
+    for lo in range(0, len(policies), chunk):
+        part = policies[lo:lo + chunk]
+        n = len(part)
+        r = evaluate(task, PolicyTable.pack(part), n * episodes, seed, sim,
+                     episode_policy=np.repeat(np.arange(n), episodes), episode_index=np.tile(starts, n),
+                     workers=1)
+        holds.append(r.hold_seconds.reshape(n, episodes).mean(axis=1))
+        passes = r.passes.reshape(n, episodes).sum(axis=1)
+        decisions = np.maximum(1, r.decisions.reshape(n, episodes).sum(axis=1))
+        shares.append(passes / decisions)
+    return ActionProfile(np.concatenate(holds), np.concatenate(shares))
+
+
+def replication(policies: list[Policy], task: Task | str, sim: SimParams, trials: int, seed: int,
+                first_episode: int, fresh_first_episode: int, fresh_episodes: int) -> dict:
+    """Fitness noise: the policies' means over ``trials`` episodes from ``first_episode`` (what selection
+    saw) against their means over ``fresh_episodes`` new episodes. Reports whether the best on the first
+    set is still the best (or within the top 10 %) on the fresh set, and the rank correlation."""
+    from scipy.stats import spearmanr
+
+    seen = action_profile(policies, task, sim, trials, seed, first_episode).hold_seconds
+    fresh = action_profile(policies, task, sim, fresh_episodes, seed, fresh_first_episode).hold_seconds
+    best = int(np.argmax(seen))
+    rank_fresh = int((fresh > fresh[best]).sum())  # 0 = still the best
+    return {
+        "seen_best_s": float(seen[best]),
+        "fresh_of_seen_best_s": float(fresh[best]),
+        "fresh_best_s": float(fresh.max()),
+        "fresh_mean_s": float(fresh.mean()),
+        "rank_of_seen_best_on_fresh": rank_fresh,
+        "spearman": float(spearmanr(seen, fresh).statistic) if len(policies) > 2 else float("nan"),
+        "seen": seen,
+        "fresh": fresh,
+    }

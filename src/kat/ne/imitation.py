@@ -1,0 +1,131 @@
+"""Can the bird's-eye-view substrate represent a good keepaway policy? (docs/learning.md, experiment 2)
+
+The states where the hand-coded policy decides are collected from its own episodes; a substrate whose
+weights depend only on the offset between input and output cell, ``W[c, i] = K[p_i - p_c]`` (what a CPPN
+of ``x1 - x2`` and ``y1 - y2`` expresses), is fitted to its decisions by conditional-logit maximum
+likelihood (the substrate's argmax rule is the zero-temperature limit of that model), and the fitted
+substrate is then played through kat's compiled substrate path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kat.policies.baselines import handcoded_action
+from kat.policies.substrate import BEV_SIDE, N_CELLS, substrate_policy
+from kat.policies.table import Policy
+from kat.sim.batch import trace_episode
+from kat.sim.observe import _prepare, bev_into, keeper_cells_into
+from kat.sim.params import SimParams
+from kat.sim.task import Task
+
+SPAN = 2 * BEV_SIDE - 1  # offsets -19..19 along each axis
+
+
+@dataclass(frozen=True)
+class DecisionStates:
+    """Decision states of one task: BEV (n, 400), candidate cells (n, K), the hand-coded action (n,)."""
+
+    bev: np.ndarray
+    cells: np.ndarray
+    action: np.ndarray
+
+
+def decision_states(task: Task | str, sim: SimParams, seed: int, episodes: int, first_episode: int = 0,
+                    policy: str | Policy = "handcoded") -> DecisionStates:
+    """States at which a keeper has the ball (within the kickable distance at the start of a cycle) in
+    ``episodes`` episodes of ``policy``, each labelled with the hand-coded policy's action."""
+    task = Task.parse(task)
+    k, t = task.keepers, task.takers
+    kd2 = sim.kickable_distance ** 2
+    bevs, cells, actions = [], [], []
+    for e in range(first_episode, first_episode + episodes):
+        trace, _ = trace_episode(task, policy, seed, e, sim)
+        for world in trace[:-1]:
+            ball = world[-1, :2]
+            d2 = ((world[:k, :2] - ball) ** 2).sum(axis=1)
+            holder = int(np.argmin(d2))
+            if d2[holder] > kd2:
+                continue
+            pos = world[:k + t, :2]
+            xy, mates, takers, full = _prepare(pos, k, t, holder)
+            b = np.zeros(N_CELLS)
+            bev_into(xy, k, t, holder, mates, takers, sim.bev_values == "released", b)
+            c = np.zeros(k, dtype=np.int64)
+            keeper_cells_into(xy, holder, mates, k - 1, c)
+            bevs.append(b)
+            cells.append(c)
+            actions.append(handcoded_action(full, k, t))
+    return DecisionStates(np.array(bevs), np.array(cells), np.array(actions, dtype=np.int64))
+
+
+def _patches(states: DecisionStates) -> np.ndarray:
+    """Features (n, K, SPAN*SPAN): the BEV seen from each candidate cell, by offset ``p_i - p_c``."""
+    n, k = states.cells.shape
+    grid = states.bev.reshape(n, BEV_SIDE, BEV_SIDE)  # [iy, ix]
+    padded = np.zeros((n, BEV_SIDE + 2 * (BEV_SIDE - 1), BEV_SIDE + 2 * (BEV_SIDE - 1)))
+    padded[:, BEV_SIDE - 1:2 * BEV_SIDE - 1, BEV_SIDE - 1:2 * BEV_SIDE - 1] = grid
+    out = np.zeros((n, k, SPAN * SPAN))
+    for j in range(k):
+        cy, cx = np.divmod(states.cells[:, j], BEV_SIDE)
+        for r in range(n):
+            # offset (dy, dx) in -19..19 -> padded index c + 19 + d - 19 = c + d + 19 - 19 ... i.e. c .. c+38
+            out[r, j] = padded[r, cy[r]:cy[r] + SPAN, cx[r]:cx[r] + SPAN].ravel()
+    return out
+
+
+def fit_kernel(states: DecisionStates, l2: float = 1e-3, max_iter: int = 500,
+               cell_bias: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """The offset kernel ``K`` (SPAN x SPAN, ``K[dy + 19, dx + 19]``) and, with ``cell_bias``, one bias
+    per output cell (else zeros), maximising the conditional-logit likelihood of the hand-coded actions
+    with an L2 penalty."""
+    from scipy.optimize import minimize
+
+    x = _patches(states)
+    if cell_bias:
+        n_, k_ = states.cells.shape
+        onehot_cells = np.zeros((n_, k_, N_CELLS))
+        onehot_cells[np.arange(n_)[:, None], np.arange(k_)[None, :], states.cells] = 1.0
+        x = np.concatenate([x, onehot_cells], axis=2)
+    n = x.shape[0]
+    y = states.action
+
+    def loss(w):
+        s = x @ w
+        s = s - s.max(axis=1, keepdims=True)
+        p = np.exp(s)
+        p /= p.sum(axis=1, keepdims=True)
+        nll = -np.log(p[np.arange(n), y] + 1e-300).mean() + l2 * w @ w
+        onehot = np.zeros_like(p)
+        onehot[np.arange(n), y] = 1.0
+        grad = np.einsum("nk,nkf->f", p - onehot, x) / n + 2 * l2 * w
+        return nll, grad
+
+    res = minimize(loss, np.zeros(x.shape[2]), jac=True, method="L-BFGS-B", options={"maxiter": max_iter})
+    bias = res.x[SPAN * SPAN:] if cell_bias else np.zeros(N_CELLS)
+    return res.x[:SPAN * SPAN].reshape(SPAN, SPAN), bias
+
+
+def kernel_weights(kernel: np.ndarray) -> np.ndarray:
+    """The 400 x 400 substrate matrix ``W[c, i] = K[iy - cy + 19, ix - cx + 19]``."""
+    idx = np.arange(N_CELLS)
+    iy, ix = np.divmod(idx, BEV_SIDE)
+    dy = iy[None, :] - iy[:, None] + BEV_SIDE - 1
+    dx = ix[None, :] - ix[:, None] + BEV_SIDE - 1
+    return kernel[dy, dx]
+
+
+def kernel_substrate(kernel: np.ndarray, bias: np.ndarray | None = None, name: str = "kernel") -> Policy:
+    """A HYPERNEAT policy with the offset kernel's weights and the given output-cell biases."""
+    return substrate_policy(kernel_weights(kernel), bias, name=name)
+
+
+def agreement(weights: np.ndarray, states: DecisionStates, bias: np.ndarray | None = None) -> float:
+    """Share of the states at which the substrate ``weights`` (400 x 400) and ``bias`` take the hand-coded
+    action."""
+    s = np.einsum("nkc,nc->nk", weights[states.cells], states.bev)
+    if bias is not None:
+        s = s + bias[states.cells]
+    return float((np.argmax(s, axis=1) == states.action).mean())
