@@ -1,0 +1,139 @@
+"""Learning fixes and tools: per-offspring mutation, CPPN settings, substrate imitation, learning bench."""
+
+from __future__ import annotations
+
+import argparse
+import random
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from kat.ne.learning_bench import add_parser, plan_from_args, summarise
+from kat.ne.mutation import KatGenome, MutationScheme
+from kat.ne.neat_config import make_config, mutation_scheme
+from kat.ne.run import RunSpec, evolve, genome_config_section
+from kat.ne.settings import NESettings
+from kat.sim.task import Task
+
+SMALL = NESettings(pop_size=16, trials=3, max_species=4, max_species_size=8)
+
+
+def _cppn_config(settings: NESettings = SMALL):
+    config = make_config(settings, genome_config_section("hyperneat", settings, Task.parse("3v2")),
+                         mutation_scheme("hyperneat", settings))
+    from neat.innovation import InnovationTracker
+
+    config.genome_config.innovation_tracker = InnovationTracker()
+    return config
+
+
+def _genome(config, key: int) -> KatGenome:
+    g = KatGenome(key)
+    g.configure_new(config.genome_config)
+    return g
+
+
+def _params(g) -> list[float]:
+    return [c.weight for _, c in sorted(g.connections.items())] + [n.bias for _, n in sorted(g.nodes.items())]
+
+
+def test_per_offspring_child_gets_exactly_one_mutation_and_crossover_children_none():
+    config = _cppn_config()
+    gc = config.genome_config
+    assert gc.kat_mutation.mode == "per_offspring"
+    random.seed(3)
+    parent = _genome(config, 1)
+    parent.fitness = 1.0
+    kinds, unchanged = {}, 0
+    for i in range(300):
+        child = KatGenome(100 + i)
+        child.configure_crossover(parent, parent, gc)  # same parent: always asexual
+        kind = child.mutate_one(gc, gc.kat_mutation)
+        kinds[kind] = kinds.get(kind, 0) + 1
+        if kind == "weights":
+            assert child.connections.keys() == parent.connections.keys()
+            # the kind "each weight with probability 0.25" can touch none of the 10 parameters
+            unchanged += _params(child) == _params(parent)
+        assert all(abs(v) <= 5.0 for v in _params(child))
+    # the roulette of Mutation.xml: weights 0.8 / 1.05, add node and delete connection 0.05 / 1.05 each;
+    # add connection (0.15 / 1.05) cannot apply to a fully connected CPPN and falls through to weights
+    assert 0.7 < kinds["weights"] / 300 < 0.97 and unchanged < 0.05 * kinds["weights"]
+    assert kinds.get("add_node", 0) > 3 and kinds.get("delete_connection", 0) > 3
+
+    other = _genome(config, 2)
+    other.fitness = 0.5
+    scheme = MutationScheme("per_offspring", asexual_prob=0.0)
+    gc.kat_mutation = scheme
+    child = KatGenome(999)
+    child.configure_crossover(parent, other, gc)
+    before = _params(child)
+    child.mutate(gc)
+    assert _params(child) == before  # crossover children are not mutated (Evolutions.cs)
+
+
+def test_per_gene_scheme_is_neat_pythons_default_genome():
+    import neat
+
+    settings = SMALL.replace(cppn_mutation="per_gene")
+    config = _cppn_config(settings)
+    gc = config.genome_config
+    random.seed(11)
+    a = _genome(config, 1)
+    random.seed(11)
+    b = neat.DefaultGenome(1)
+    b.configure_new(gc)
+    random.seed(5)
+    a.mutate(gc)
+    random.seed(5)
+    b.mutate(gc)
+    assert _params(a) == _params(b) and a.connections.keys() == b.connections.keys()
+
+
+def test_cppn_settings_change_the_initial_population_and_runs_stay_deterministic():
+    uniform = SMALL.replace(cppn_weight_init="uniform", cppn_leo_seed=False)
+    run = evolve(RunSpec("hyperneat", "ons", "3v2", 4, 2, uniform), progress=None)
+    again = evolve(RunSpec("hyperneat", "ons", "3v2", 4, 2, uniform), progress=None)
+    pd.testing.assert_frame_equal(run.generations, again.generations)
+    first = evolve(RunSpec("hyperneat", "ons", "3v2", 4, 1, uniform), progress=None)
+    weights = [c.weight for g in first.population.genomes.values() for c in g.connections.values()]
+    assert max(abs(w) for w in weights) > 2.5  # U(-5, 5), not N(0, 1) clamped
+    assert all(len(g.nodes) == 2 for g in first.population.genomes.values())  # no LEO seed nodes
+    with pytest.raises(ValueError, match="cppn_weight_init"):
+        SMALL.replace(cppn_weight_init="normal")
+    with pytest.raises(ValueError, match="cppn_mutation"):
+        SMALL.replace(cppn_mutation="per_child")
+
+
+def test_kernel_weights_place_offsets():
+    from kat.ne.imitation import SPAN, kernel_weights
+
+    k = np.zeros((SPAN, SPAN))
+    k[19, 19] = 2.0  # offset (0, 0): the cell itself
+    k[19, 20] = 1.0  # offset dx = +1
+    w = kernel_weights(k)
+    assert w[0, 0] == 2.0 and w[0, 1] == 1.0 and w[1, 0] == 0.0 and w[19, 19] == 2.0
+    assert np.count_nonzero(w) == 400 + 380
+
+
+def test_learning_summary_and_plan():
+    rows = []
+    for seed in range(5):
+        for gen, perf in ((1, 0.30 + 0.01 * seed), (2, 0.50 + 0.01 * seed)):
+            rows.append({"method": "neat", "transfer": "with", "task": "4v3", "seed": seed,
+                         "generation": gen, "max_performance": perf, "mean_performance": perf / 2})
+    table = summarise(pd.DataFrame(rows))
+    row = table.iloc[0]
+    assert row["thesis_mean"] == pytest.approx(0.516) and row["final_mean"] == pytest.approx(0.52)
+    assert row["p_wilcoxon"] == pytest.approx(1 / 32) and bool(row["learns"])
+
+    parser = argparse.ArgumentParser()
+    add_parser(parser.add_subparsers(dest="what"))
+    args = parser.parse_args(["learning", "--pop", "20", "--seeds", "2", "--released", "hyperneat",
+                              "--set", "cppn_mutation=per_gene", "--tasks", "6v5"])
+    plan = plan_from_args(args)
+    assert plan.settings.pop_size == 20 and plan.settings.cppn_mutation == "per_gene"
+    assert plan.sim.turnover_cycles == 5 and plan.tasks == ("6v5",) and plan.seeds == (0, 1)
+    bad = parser.parse_args(["learning", "--set", "cppn_mutation=sometimes"])
+    with pytest.raises(ValueError, match="cppn_mutation"):
+        plan_from_args(bad)
