@@ -137,3 +137,19 @@ def test_learning_summary_and_plan():
     bad = parser.parse_args(["learning", "--set", "cppn_mutation=sometimes"])
     with pytest.raises(ValueError, match="cppn_mutation"):
         plan_from_args(bad)
+
+
+def test_substrate_decisions_do_not_depend_on_the_weight_range():
+    """The action is an argmax of sums that all scale with weight_range: the range cannot matter."""
+    from kat.ne.diagnostics import substrate_actions
+    from kat.policies.substrate import build_substrate
+
+    run = evolve(RunSpec("hyperneat", "os", "3v2", 1, 1, SMALL), progress=None)
+    config = _cppn_config()
+    rng = np.random.default_rng(0)
+    bev = rng.choice([0.0, 0.3, -0.3, 1.0, -1.0], size=(200, 400), p=[0.8, 0.05, 0.05, 0.05, 0.05])
+    cells = rng.integers(0, 400, size=(200, 3))
+    for genome in list(run.population.genomes.values())[:4]:
+        a = substrate_actions(build_substrate(genome, config.genome_config, {"weight_range": 5.0}), bev, cells)
+        b = substrate_actions(build_substrate(genome, config.genome_config, {"weight_range": 10.0}), bev, cells)
+        assert (a == b).all()

@@ -157,6 +157,40 @@ def cmd_search(args) -> None:
               f"({len(fresh)} runs)", flush=True)
 
 
+def cmd_mutations(args) -> None:
+    """What one mutation moves: share of children whose substrate decisions change, per scheme, for the
+    population of generation 1 and of generation ``--generations``."""
+    import itertools
+
+    from neat.innovation import InnovationTracker
+
+    from kat.ne.diagnostics import mutation_effects
+    from kat.ne.imitation import decision_states
+
+    sim = REGIMES[args.regime]()
+    task = Task.parse(args.task)
+    states = decision_states(task, sim, args.seed, args.episodes, 10**6)
+    print(f"{len(states.action)} decision states from {args.episodes} hand-coded episodes in {task.name}")
+    settings = _settings(args)
+    for gens in (1, args.generations):
+        spec = RunSpec("hyperneat", args.variant, args.task, args.seed, gens, settings, sim)
+        res = evolve(spec, progress=None)
+        genomes = list(res.population.genomes.values())
+        for mode in ("per_gene", "per_offspring"):
+            s = settings.replace(cppn_mutation=mode)
+            section = genome_config_section("hyperneat", s, task)
+            config = make_config(s, section, mutation_scheme("hyperneat", s))
+            gc = config.genome_config
+            gc.innovation_tracker = InnovationTracker(start_number=res.population.max_innovation)
+            gc.node_indexer = itertools.count(res.population.max_node + 1)
+            to_policy = controller("hyperneat", s, task, gc)
+            e = mutation_effects(genomes, gc, to_policy, states.bev, states.cells, args.seed)
+            print(f"generation {gens:>3} {mode:<13}: {e['changed'] * 100:5.1f} % of {e['children']} children "
+                  f"decide differently somewhere; mean share of changed decisions "
+                  f"{e['mean_changed_share'] * 100:.2f} % (median {e['median_changed_share'] * 100:.2f} %)",
+                  flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m kat.ne.diagnose", description=__doc__)
     sub = parser.add_subparsers(dest="experiment", required=True)
@@ -190,6 +224,11 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--seeds", type=int, default=3)
     s.add_argument("--fresh", type=int, default=100)
     s.set_defaults(func=cmd_search)
+
+    m = sub.add_parser("mutations", help="share of children whose substrate decisions change, per scheme")
+    common(m)
+    m.add_argument("--episodes", type=int, default=20, help="hand-coded episodes that supply the states")
+    m.set_defaults(func=cmd_mutations)
 
     args = parser.parse_args(argv)
     args.func(args)

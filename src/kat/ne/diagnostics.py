@@ -76,3 +76,35 @@ def replication(policies: list[Policy], task: Task | str, sim: SimParams, trials
         "seen": seen,
         "fresh": fresh,
     }
+
+
+def substrate_actions(policy: Policy, bev: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """A HYPERNEAT policy's action at each state (``bev`` (n, 400), candidate ``cells`` (n, K)): the
+    argmax of ``b[c] + W[c] @ bev`` over the candidates, ties to the lower action."""
+    from kat.policies.substrate import substrate_weights
+
+    w, b = substrate_weights(policy)
+    s = np.einsum("nkc,nc->nk", w[cells], bev) + b[cells]
+    return np.argmax(s, axis=1)
+
+
+def mutation_effects(genomes: list, genome_config, to_policy, bev: np.ndarray, cells: np.ndarray,
+                     seed: int) -> dict:
+    """One child per genome by ``genome_config.kat_mutation`` (neat-python's ``mutate`` after a copy):
+    the share of children whose substrate takes a different action at any of the states, and the mean
+    share of states whose action changes. Draws from ``random`` seeded with ``seed``."""
+    import copy
+    import random
+
+    random.seed(seed)
+    any_change, share = [], []
+    for genome in genomes:
+        child = copy.deepcopy(genome)
+        child.kat_asexual = True
+        child.mutate(genome_config)
+        a = substrate_actions(to_policy(genome), bev, cells)
+        b = substrate_actions(to_policy(child), bev, cells)
+        any_change.append(bool((a != b).any()))
+        share.append(float((a != b).mean()))
+    return {"children": len(genomes), "changed": float(np.mean(any_change)),
+            "mean_changed_share": float(np.mean(share)), "median_changed_share": float(np.median(share))}

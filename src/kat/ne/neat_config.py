@@ -7,13 +7,14 @@ class caps species sizes (Table 4.4: at most 30 genomes per species).
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 from pathlib import Path
 
 import neat
 from neat.reproduction import DefaultReproduction
 
-from kat.ne.mutation import KatGenome, MutationScheme
+from kat.ne.mutation import RELEASED_WEIGHT_KINDS, KatGenome, MutationScheme
 from kat.ne.settings import NESettings
 from kat.policies.activations import register_thesis_activations
 
@@ -155,7 +156,9 @@ def cppn_overrides(settings: NESettings) -> dict:
 def mutation_scheme(method: str, settings: NESettings) -> MutationScheme:
     """The mutation scheme of a method's genomes (``neat_mutation`` or ``cppn_mutation``)."""
     mode = settings.neat_mutation if method == "neat" else settings.cppn_mutation
-    return MutationScheme(mode, settings.offspring_weight_prob, settings.asexual_prob)
+    kinds = tuple(dataclasses.replace(k, scale=k.scale * settings.offspring_weight_scale) if k.delta else k
+                  for k in RELEASED_WEIGHT_KINDS)
+    return MutationScheme(mode, settings.offspring_weight_prob, settings.asexual_prob, kinds=kinds)
 
 
 def make_config(settings: NESettings, genome: dict, mutation: MutationScheme | None = None) -> neat.Config:

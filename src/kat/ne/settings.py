@@ -37,6 +37,7 @@ class NESettings:
     cppn_mutation: str = "per_offspring"
     offspring_weight_prob: float = 0.8  # Mutation.xml MutateWeights (roulette share, per offspring)
     asexual_prob: float = 0.75  # Reproduction.xml AsexualProbability
+    offspring_weight_scale: float = 1.0  # multiplies the step sizes of the released weight-mutation kinds
     cppn_conn_add_prob: float = 0.15  # Mutation.xml AddConnection (used by per_offspring CPPNs)
     cppn_conn_delete_prob: float = 0.05  # Mutation.xml DeleteConnection (used by per_offspring CPPNs)
     # initial CPPNs: weights and biases N(0, 1) ("gaussian") or U(-5, 5) ("uniform": RandomizeWeights of
@@ -138,6 +139,7 @@ class NESettings:
             "normaliser_seconds",
             "passes_max",
             "weight_mutate_power",
+            "offspring_weight_scale",
         ):
             if not float(getattr(self, name)) > 0.0:
                 raise ValueError(f"ne.{name} must be positive, got {getattr(self, name)!r}")
