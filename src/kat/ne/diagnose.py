@@ -191,6 +191,45 @@ def cmd_mutations(args) -> None:
                   flush=True)
 
 
+def cmd_levels(args) -> None:
+    """Reference levels of a regime: always hold, random and the hand-coded policy."""
+    from kat.sim.batch import evaluate
+
+    sim = REGIMES[args.regime]()
+    for task in args.tasks:
+        for policy in ("hold", "random", "handcoded"):
+            r = evaluate(task, policy, args.episodes, args.seed, sim, workers=1)
+            sem = r.hold_seconds.std() / np.sqrt(args.episodes)
+            print(f"{args.regime} {task} {policy:<9} hold {r.hold_seconds.mean():6.2f} +- {sem:.2f} s  "
+                  f"pass share {r.passes.sum() / max(1, r.decisions.sum()):.3f}", flush=True)
+
+
+def cmd_imitate(args) -> None:
+    """Fit offset-kernel substrates to the hand-coded decisions and play them."""
+    from kat.ne.imitation import agreement, decision_states, fit_kernel, kernel_substrate, kernel_weights
+    from kat.policies.baselines import HandCoded
+
+    sim = REGIMES[args.regime]()
+    if args.bev_values:
+        sim = sim.replace(bev_values=args.bev_values)
+    train = decision_states(args.task, sim, args.seed, args.train_episodes, 0)
+    test = decision_states(args.task, sim, args.seed, args.test_episodes, 5000)
+    print(f"{args.regime} {args.task} BEV {sim.bev_values}: {len(train.action)} / {len(test.action)} states, "
+          f"hand-coded pass share {(train.action > 0).mean():.3f}; always hold agrees on "
+          f"{(test.action == 0).mean():.3f} of the test states", flush=True)
+    for cell_bias in (False, True):
+        kernel, bias = fit_kernel(train, l2=args.l2, cell_bias=cell_bias)
+        w = kernel_weights(kernel)
+        policy = kernel_substrate(kernel, bias)
+        prof = action_profile([policy], args.task, sim, args.episodes, args.seed, 10**6)
+        print(f"  kernel{' + cell bias' if cell_bias else ''}: agreement train {agreement(w, train, bias):.3f} "
+              f"test {agreement(w, test, bias):.3f}; hold {prof.hold_seconds[0]:.2f} s, pass share "
+              f"{prof.pass_share[0]:.3f}", flush=True)
+    prof = action_profile([HandCoded()], args.task, sim, args.episodes, args.seed, 10**6)
+    print(f"  hand-coded on the same episodes: hold {prof.hold_seconds[0]:.2f} s, pass share "
+          f"{prof.pass_share[0]:.3f}", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m kat.ne.diagnose", description=__doc__)
     sub = parser.add_subparsers(dest="experiment", required=True)
@@ -229,6 +268,24 @@ def main(argv: list[str] | None = None) -> int:
     common(m)
     m.add_argument("--episodes", type=int, default=20, help="hand-coded episodes that supply the states")
     m.set_defaults(func=cmd_mutations)
+
+    lv = sub.add_parser("levels", help="hold / random / hand-coded hold times of a regime")
+    lv.add_argument("--regime", choices=sorted(REGIMES), default="released-hyperneat")
+    lv.add_argument("--tasks", nargs="+", default=["3v2", "4v3", "6v5"])
+    lv.add_argument("--episodes", type=int, default=300)
+    lv.add_argument("--seed", type=int, default=0)
+    lv.set_defaults(func=cmd_levels)
+
+    im = sub.add_parser("imitate", help="fit offset-kernel substrates to the hand-coded policy and play them")
+    im.add_argument("--regime", choices=sorted(REGIMES), default="released-hyperneat")
+    im.add_argument("--task", default="3v2")
+    im.add_argument("--bev-values", choices=("thesis", "released"), default=None)
+    im.add_argument("--train-episodes", type=int, default=150)
+    im.add_argument("--test-episodes", type=int, default=50)
+    im.add_argument("--episodes", type=int, default=200, help="episodes to measure hold time")
+    im.add_argument("--l2", type=float, default=1e-4)
+    im.add_argument("--seed", type=int, default=0)
+    im.set_defaults(func=cmd_imitate)
 
     args = parser.parse_args(argv)
     args.func(args)
