@@ -222,7 +222,8 @@ def cmd_imitate(args) -> None:
         w = kernel_weights(kernel)
         policy = kernel_substrate(kernel, bias)
         prof = action_profile([policy], args.task, sim, args.episodes, args.seed, 10**6)
-        print(f"  kernel{' + cell bias' if cell_bias else ''}: agreement train {agreement(w, train, bias):.3f} "
+        label = "kernel + cell bias" if cell_bias else "kernel"
+        print(f"  {label}: agreement train {agreement(w, train, bias):.3f} "
               f"test {agreement(w, test, bias):.3f}; hold {prof.hold_seconds[0]:.2f} s, pass share "
               f"{prof.pass_share[0]:.3f}", flush=True)
     prof = action_profile([HandCoded()], args.task, sim, args.episodes, args.seed, 10**6)
