@@ -150,6 +150,7 @@ def test_substrate_decisions_do_not_depend_on_the_weight_range():
     bev = rng.choice([0.0, 0.3, -0.3, 1.0, -1.0], size=(200, 400), p=[0.8, 0.05, 0.05, 0.05, 0.05])
     cells = rng.integers(0, 400, size=(200, 3))
     for genome in list(run.population.genomes.values())[:4]:
-        a = substrate_actions(build_substrate(genome, config.genome_config, {"weight_range": 5.0}), bev, cells)
-        b = substrate_actions(build_substrate(genome, config.genome_config, {"weight_range": 10.0}), bev, cells)
+        gc = config.genome_config
+        a = substrate_actions(build_substrate(genome, gc, {"weight_range": 5.0}), bev, cells)
+        b = substrate_actions(build_substrate(genome, gc, {"weight_range": 10.0}), bev, cells)
         assert (a == b).all()
