@@ -154,3 +154,18 @@ def test_substrate_decisions_do_not_depend_on_the_weight_range():
         a = substrate_actions(build_substrate(genome, gc, {"weight_range": 5.0}), bev, cells)
         b = substrate_actions(build_substrate(genome, gc, {"weight_range": 10.0}), bev, cells)
         assert (a == b).all()
+
+
+def test_learning_bench_runs_source_and_both_target_modes():
+    from kat.ne.learning_bench import LearningPlan, run_learning
+
+    settings = SMALL.replace(pop_size=8, trials=2, source_generations=1, target_generations=2)
+    curves = run_learning(LearningPlan(("neat",), ("4v3",), ("with", "without"), (0, 1), "ons", settings),
+                          progress=None)
+    runs = curves.groupby(["transfer", "task", "seed"])["generation"].max()
+    assert runs.to_dict() == {("source", "3v2", 0): 1, ("source", "3v2", 1): 1, ("with", "4v3", 0): 2,
+                              ("with", "4v3", 1): 2, ("without", "4v3", 0): 2, ("without", "4v3", 1): 2}
+    table = summarise(curves)
+    assert set(table["transfer"]) == {"with", "without"} and (table["seeds"] == 2).all()
+    with pytest.raises(ValueError, match="transfer"):
+        LearningPlan(transfer=("sometimes",))

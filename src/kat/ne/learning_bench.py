@@ -64,7 +64,8 @@ def run_learning(plan: LearningPlan, progress: TextIO | None = sys.stderr) -> pd
         for _, r in g.iterrows():
             rows.append({"method": method, "transfer": transfer, "task": task, "seed": seed,
                          "generation": int(r["generation"]) + 1, "max_performance": r["max_performance"],
-                         "mean_performance": r["mean_performance"]})
+                         "mean_performance": r["mean_performance"], "species": int(r["species"]),
+                         "mean_complexity": r["mean_complexity"], "pruning": bool(r["pruning"])})
         if progress is not None:
             print(f"[learning] {method} {transfer:>7} {task} seed {seed}: gen 1 "
                   f"{g['max_performance'].iloc[0]:.3f} -> final {g['max_performance'].iloc[-1]:.3f} "
