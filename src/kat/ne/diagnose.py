@@ -158,7 +158,7 @@ def cmd_search(args) -> None:
 
 
 def cmd_mutations(args) -> None:
-    """What one mutation moves: share of children whose substrate decisions change, per scheme, for the
+    """What one mutation moves: share of children whose decisions change, per method and scheme, for the
     population of generation 1 and of generation ``--generations``."""
     import itertools
 
@@ -172,23 +172,24 @@ def cmd_mutations(args) -> None:
     states = decision_states(task, sim, args.seed, args.episodes, 10**6)
     print(f"{len(states.action)} decision states from {args.episodes} hand-coded episodes in {task.name}")
     settings = _settings(args)
-    for gens in (1, args.generations):
-        spec = RunSpec("hyperneat", args.variant, args.task, args.seed, gens, settings, sim)
-        res = evolve(spec, progress=None)
-        genomes = list(res.population.genomes.values())
-        for mode in ("per_gene", "per_offspring"):
-            s = settings.replace(cppn_mutation=mode)
-            section = genome_config_section("hyperneat", s, task)
-            config = make_config(s, section, mutation_scheme("hyperneat", s))
-            gc = config.genome_config
-            gc.innovation_tracker = InnovationTracker(start_number=res.population.max_innovation)
-            gc.node_indexer = itertools.count(res.population.max_node + 1)
-            to_policy = controller("hyperneat", s, task, gc)
-            e = mutation_effects(genomes, gc, to_policy, states.bev, states.cells, args.seed)
-            print(f"generation {gens:>3} {mode:<13}: {e['changed'] * 100:5.1f} % of {e['children']} children "
-                  f"decide differently somewhere; mean share of changed decisions "
-                  f"{e['mean_changed_share'] * 100:.2f} % (median {e['median_changed_share'] * 100:.2f} %)",
-                  flush=True)
+    for method in args.methods:
+        for gens in (1, args.generations):
+            spec = RunSpec(method, args.variant, args.task, args.seed, gens, settings, sim)
+            res = evolve(spec, progress=None)
+            genomes = list(res.population.genomes.values())
+            for mode in ("per_gene", "per_offspring"):
+                s = settings.replace(**{"cppn_mutation" if method == "hyperneat" else "neat_mutation": mode})
+                section = genome_config_section(method, s, task)
+                config = make_config(s, section, mutation_scheme(method, s))
+                gc = config.genome_config
+                gc.innovation_tracker = InnovationTracker(start_number=res.population.max_innovation)
+                gc.node_indexer = itertools.count(res.population.max_node + 1)
+                to_policy = controller(method, s, task, gc)
+                e = mutation_effects(genomes, gc, to_policy, states, args.seed)
+                print(f"{method:<9} generation {gens:>3} {mode:<13}: {e['changed'] * 100:5.1f} % of "
+                      f"{e['children']} children decide differently somewhere; mean share of changed "
+                      f"decisions {e['mean_changed_share'] * 100:.2f} % (median "
+                      f"{e['median_changed_share'] * 100:.2f} %)", flush=True)
 
 
 def cmd_levels(args) -> None:

@@ -88,10 +88,21 @@ def substrate_actions(policy: Policy, bev: np.ndarray, cells: np.ndarray) -> np.
     return np.argmax(s, axis=1)
 
 
-def mutation_effects(genomes: list, genome_config, to_policy, bev: np.ndarray, cells: np.ndarray,
-                     seed: int) -> dict:
+def policy_actions(policy: Policy, states) -> np.ndarray:
+    """A NEAT (fixed 13-value view) or HYPERNEAT policy's actions at :class:`DecisionStates`."""
+    from kat.policies import kinds
+    from kat.policies.network import activate_network
+
+    if policy.kind == kinds.HYPERNEAT:
+        return substrate_actions(policy, states.bev, states.cells)
+    if policy.kind == kinds.NEAT:
+        return np.argmax(activate_network(policy, states.view13)[:, :states.cells.shape[1]], axis=1)
+    raise ValueError(f"no action rule for policy kind {policy.kind}")
+
+
+def mutation_effects(genomes: list, genome_config, to_policy, states, seed: int) -> dict:
     """One child per genome by ``genome_config.kat_mutation`` (neat-python's ``mutate`` after a copy):
-    the share of children whose substrate takes a different action at any of the states, and the mean
+    the share of children that take a different action at any of the decision ``states``, and the mean
     share of states whose action changes. Draws from ``random`` seeded with ``seed``."""
     import copy
     import random
@@ -102,8 +113,8 @@ def mutation_effects(genomes: list, genome_config, to_policy, bev: np.ndarray, c
         child = copy.deepcopy(genome)
         child.kat_asexual = True
         child.mutate(genome_config)
-        a = substrate_actions(to_policy(genome), bev, cells)
-        b = substrate_actions(to_policy(child), bev, cells)
+        a = policy_actions(to_policy(genome), states)
+        b = policy_actions(to_policy(child), states)
         any_change.append(bool((a != b).any()))
         share.append(float((a != b).mean()))
     return {"children": len(genomes), "changed": float(np.mean(any_change)),

@@ -17,7 +17,7 @@ from kat.policies.baselines import handcoded_action
 from kat.policies.substrate import BEV_SIDE, N_CELLS, substrate_policy
 from kat.policies.table import Policy
 from kat.sim.batch import trace_episode
-from kat.sim.observe import _prepare, bev_into, keeper_cells_into
+from kat.sim.observe import _prepare, bev_into, keeper_cells_into, view13_from_orders
 from kat.sim.params import SimParams
 from kat.sim.task import Task
 
@@ -26,11 +26,13 @@ SPAN = 2 * BEV_SIDE - 1  # offsets -19..19 along each axis
 
 @dataclass(frozen=True)
 class DecisionStates:
-    """Decision states of one task: BEV (n, 400), candidate cells (n, K), the hand-coded action (n,)."""
+    """Decision states of one task: BEV (n, 400), candidate cells (n, K), the hand-coded action (n,)
+    and the fixed 13-value view (n, 13) that NEAT networks read."""
 
     bev: np.ndarray
     cells: np.ndarray
     action: np.ndarray
+    view13: np.ndarray
 
 
 def decision_states(task: Task | str, sim: SimParams, seed: int, episodes: int, first_episode: int = 0,
@@ -40,7 +42,7 @@ def decision_states(task: Task | str, sim: SimParams, seed: int, episodes: int, 
     task = Task.parse(task)
     k, t = task.keepers, task.takers
     kd2 = sim.kickable_distance ** 2
-    bevs, cells, actions = [], [], []
+    bevs, cells, actions, views = [], [], [], []
     for e in range(first_episode, first_episode + episodes):
         trace, _ = trace_episode(task, policy, seed, e, sim)
         for world in trace[:-1]:
@@ -55,10 +57,14 @@ def decision_states(task: Task | str, sim: SimParams, seed: int, episodes: int, 
             bev_into(xy, k, t, holder, mates, takers, sim.bev_values == "released", b)
             c = np.zeros(k, dtype=np.int64)
             keeper_cells_into(xy, holder, mates, k - 1, c)
+            v = np.zeros(13)
+            view13_from_orders(xy, holder, mates, takers, v)
             bevs.append(b)
             cells.append(c)
             actions.append(handcoded_action(full, k, t))
-    return DecisionStates(np.array(bevs), np.array(cells), np.array(actions, dtype=np.int64))
+            views.append(v)
+    return DecisionStates(np.array(bevs), np.array(cells), np.array(actions, dtype=np.int64),
+                          np.array(views).reshape(-1, 13))
 
 
 def _patches(states: DecisionStates) -> np.ndarray:
