@@ -1,4 +1,4 @@
-"""Benchmarks: ``python -m kat.bench sim``.
+"""Benchmarks: ``python -m kat.bench sim|controllers|td|learning`` (learning: docs/learning.md).
 
 Speeds are measured in this process and printed next to a reference run (the plain-Python simulator
 on the same episodes), so the ratio, not the absolute figure, is what carries across machines.

@@ -24,7 +24,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from kat.ne.settings import METHODS, NEAT_INPUTS, VARIANTS, NESettings
+from kat.ne.settings import METHODS, MUTATION_MODES, NEAT_INPUTS, VARIANTS, WEIGHT_INITS, NESettings
 from kat.policies.activations import NAMES as ACTIVATIONS
 from kat.policies.baselines import BASELINES
 from kat.sim.params import BEV_VALUES, NOISE_SHAPES, SimParams
@@ -249,6 +249,15 @@ NE_RULES: dict[str, Rule] = {
     "bias_mutate_rate": PROBABILITY,
     "conn_add_prob": PROBABILITY,
     "node_add_prob": PROBABILITY,
+    "neat_mutation": choice(MUTATION_MODES),
+    "cppn_mutation": choice(MUTATION_MODES),
+    "offspring_weight_prob": PROBABILITY,
+    "asexual_prob": PROBABILITY,
+    "offspring_weight_scale": POSITIVE,
+    "cppn_conn_add_prob": PROBABILITY,
+    "cppn_conn_delete_prob": PROBABILITY,
+    "cppn_weight_init": choice(WEIGHT_INITS),
+    "cppn_leo_seed": BOOLEAN,
     "survival_threshold": PROBABILITY,
     "elitism": integer(0),
     "compatibility_threshold": POSITIVE,

@@ -75,6 +75,19 @@ properties:
       bias_mutate_rate: {type: number, minimum: 0, maximum: 1, description: default 0.05}
       conn_add_prob: {type: number, minimum: 0, maximum: 1, description: default 0.1}
       node_add_prob: {type: number, minimum: 0, maximum: 1, description: default 0.05}
+      neat_mutation:
+        enum: [per_gene, per_offspring]
+        description: "default 'per_gene'; how NEAT children are mutated (kat.ne.mutation)"
+      cppn_mutation:
+        enum: [per_gene, per_offspring]
+        description: "default 'per_offspring' (the released HyperNEAT pack); how CPPN children are mutated"
+      offspring_weight_prob: {type: number, minimum: 0, maximum: 1, description: default 0.8 (per_offspring roulette share of the weight mutation)}
+      asexual_prob: {type: number, minimum: 0, maximum: 1, description: default 0.75 (per_offspring clone-and-mutate share)}
+      offspring_weight_scale: {type: number, exclusiveMinimum: 0, description: default 1.0 (multiplies the released weight-mutation steps)}
+      cppn_conn_add_prob: {type: number, minimum: 0, maximum: 1, description: default 0.15 (per_offspring CPPNs)}
+      cppn_conn_delete_prob: {type: number, minimum: 0, maximum: 1, description: default 0.05 (per_offspring CPPNs)}
+      cppn_weight_init: {enum: [gaussian, uniform], description: "default 'gaussian' N(0, 1); 'uniform' U(-5, 5) as released"}
+      cppn_leo_seed: {type: boolean, description: seed from-scratch CPPNs with the LEO locality seed; default true}
       survival_threshold: {type: number, minimum: 0, maximum: 1, description: default 0.2}
       elitism: {type: integer, minimum: 0, description: default 1}
       compatibility_threshold: {type: number, exclusiveMinimum: 0, description: default 3.0}
