@@ -27,12 +27,16 @@ from kat.policies.substrate import (
     build_substrate,
     cell_coordinates,
     compile_cppn,
+    complete_substrate,
     cppn_genome_section,
+    is_lazy,
+    lazy_substrate,
     leo_seed_expressed,
     seed_population,
     substrate_policy,
     substrate_weights,
 )
+from kat.policies.substrate_bench import build_substrate_reference, random_cppn
 from kat.sim import KeepawayEnv, Task, bev, evaluate
 from kat.sim.observe import BEV_CELLS
 from kat.sim.observe import BEV_SIDE as SIM_BEV_SIDE
@@ -351,7 +355,6 @@ def test_substrate_action_matches_numpy_and_decide():
     rng = np.random.default_rng(2)
     full, view13 = np.zeros(1), np.zeros(13)
     state = np.zeros(4, dtype=np.uint64)
-    work = np.zeros(1)
     assert needs_bev(kinds.HYPERNEAT) and not needs_view13(kinds.HYPERNEAT)
     assert not needs_bev(kinds.NEAT) and not needs_bev(kinds.HANDCODED)
     for trial in range(60):
@@ -366,7 +369,7 @@ def test_substrate_action_matches_numpy_and_decide():
         want = int(np.argmax(sums))
         assert action_of(policy, grid, env_cells) == want
         got = decide(kinds.HYPERNEAT, policy.floats, policy.ints, full, view13, grid, env_cells, task.keepers,
-                     task.takers, state, work)
+                     task.takers, state, np.zeros(policy.work))
         assert got == want
 
 
@@ -408,3 +411,93 @@ def test_a_policy_that_passes_does_pass():
     # biases favouring the centre: the keeper nearest the centre is chosen, often a teammate
     result = evaluate("3v2", substrate_policy(np.zeros((400, 400)), -np.hypot(*COORDS.T)), 4, seed=1)
     assert result.passes.sum() > 0
+
+
+# ---- the fast and the lazy decoder equal the reference (one CPPN evaluation per query) ----
+
+def _bits(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
+
+
+def _varied_cppns(tmp_path, n: int, seed: int) -> tuple[neat.Config, list]:
+    """Random CPPNs of many shapes: seeded ones grown by add-node/add-connection mutations, and
+    unseeded ones after many mutations of every kind (deletions, disabled links, new activations)."""
+    config = write_config(tmp_path, {"node_add_prob": 0.5, "conn_add_prob": 0.6, "node_delete_prob": 0.1,
+                                     "conn_delete_prob": 0.1, "activation_mutate_rate": 0.3,
+                                     "weight_mutate_rate": 0.8, "bias_mutate_rate": 0.8,
+                                     "enabled_mutate_rate": 0.2})
+    random.seed(seed)
+    genomes = []
+    for key in range(n):
+        if key % 2:
+            genomes.append(random_cppn(config, hidden=key % 9, extra_links=key % 13, key=key))
+        else:
+            config.genome_config.innovation_tracker = InnovationTracker()
+            genomes.append(random_genome(config, key, mutations=key % 30))
+    return config, genomes
+
+
+def test_fast_build_is_bit_identical_to_the_reference(tmp_path):
+    config, genomes = _varied_cppns(tmp_path, 16, seed=11)
+    gc = config.genome_config
+    params = [None, {"leo_threshold": 0.3, "weight_range": 2.0}, {"bias_x": 0.4, "bias_y": -0.2}]
+    for n, g in enumerate(genomes):
+        p = params[n % 3]
+        want = build_substrate_reference(g, gc, p)
+        got = build_substrate(g, gc, p)
+        assert np.array_equal(_bits(got.floats), _bits(want.floats)), n
+        assert np.array_equal(got.ints, want.ints)
+        assert not is_lazy(got) and not np.isnan(got.floats).any()
+    # hand-built corner cases: an output without links (a constant), LEO from the weight's node only,
+    # a node fed by y2 alone (a table over the output cells), a disabled link
+    h = hand_cppn(config, {WEIGHT: ("sine", 0.3), LEO: ("thesis_gauss", -0.2), 5: ("thesis_abs", 0.1)},
+                  [(Y2, 5, 2.0), (5, LEO, 1.5), (X1, LEO, 0.7), (5, WEIGHT, -1.0), (Y1, WEIGHT, 3.0)])
+    h.connections[(Y1, WEIGHT)].enabled = False
+    for g in (h, hand_cppn(config, {WEIGHT: ("sine", 0.3), LEO: ("bipolar_sigmoid", 0.2)}, [])):
+        assert np.array_equal(_bits(build_substrate(g, gc).floats),
+                              _bits(build_substrate_reference(g, gc).floats))
+
+
+def test_lazy_decisions_equal_the_full_substrate(tmp_path):
+    config, genomes = _varied_cppns(tmp_path, 10, seed=12)
+    gc = config.genome_config
+    rng = np.random.default_rng(12)
+    tasks = [Task.parse(t) for t in ("3v2", "4v3", "5v4", "6v5")]
+    for n, g in enumerate(genomes):
+        full = build_substrate_reference(g, gc)
+        lazy = lazy_substrate(g, gc)
+        assert is_lazy(lazy) and np.isnan(lazy.floats[:N_LINKS + N_CELLS]).all()
+        w_full, b_full = substrate_weights(full)
+        for trial in range(40):
+            task = tasks[trial % 4]
+            pos = rng.uniform(-9.9, 9.9, (task.n_players, 2))
+            holder = int(rng.integers(task.keepers))
+            grid = bev(pos, task.keepers, task.takers, holder)
+            env_cells = _cells(pos, task.keepers, holder)
+            assert action_of(lazy, grid, env_cells) == action_of(full, grid, env_cells), (n, trial)
+        w, b = substrate_weights(lazy)
+        known = ~np.isnan(w)
+        assert 0 < known.sum() < N_LINKS  # only what the decisions read was decoded ...
+        assert np.array_equal(_bits(w[known]), _bits(w_full[known]))  # ... and it is the reference's
+        assert np.array_equal(_bits(b[~np.isnan(b)]), _bits(b_full[~np.isnan(b)]))
+        done = complete_substrate(lazy)
+        assert np.array_equal(_bits(done.floats), _bits(full.floats)) and np.array_equal(done.ints, full.ints)
+
+
+@pytest.mark.parametrize("task", ["3v2", "5v4"])
+def test_lazy_episodes_equal_full_ones_and_do_not_depend_on_threads(tmp_path, task):
+    config = write_config(tmp_path)
+    population = neat.Population(config, seed=8)
+    seed_population(population)
+    gc = config.genome_config
+    genomes = list(population.population.values())[:4]
+    for g in genomes:
+        for _ in range(4):
+            g.mutate(gc)
+    full = [build_substrate(g, gc) for g in genomes]
+    want = evaluate(task, full, 16, seed=5)
+    for workers in (1, 2):
+        got = evaluate(task, [lazy_substrate(g, gc) for g in genomes], 16, seed=5, workers=workers)
+        assert np.array_equal(got.hold_cycles, want.hold_cycles)
+        assert np.array_equal(got.passes, want.passes)
+        assert np.array_equal(got.dispersion, want.dispersion)

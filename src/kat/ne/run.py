@@ -130,9 +130,9 @@ def controller(method: str, settings: NESettings, task: Task, genome_config):
     """genome -> compiled Policy for the method."""
     if method == "neat":
         return lambda genome: neat_policy(genome, genome_config, task, settings.neat_inputs)
-    from kat.policies.substrate import build_substrate
+    from kat.policies.substrate import lazy_substrate
 
-    return lambda genome: build_substrate(genome, genome_config)
+    return lambda genome: lazy_substrate(genome, genome_config)
 
 
 def _innovation_and_node_maxima(genomes) -> tuple[int, int]:

@@ -42,5 +42,5 @@ def decide(kind: int, floats: np.ndarray, ints: np.ndarray, full: np.ndarray, vi
     if kind == kinds.NEAT_FULL:
         return network_action(floats, ints, full, work, n_keepers)
     if kind == kinds.HYPERNEAT:
-        return substrate_action(floats, ints, bev, cells, n_keepers)
+        return substrate_action(floats, ints, bev, cells, n_keepers, work)
     raise ValueError("unknown policy kind")

@@ -18,11 +18,16 @@ it is zero"); then its weight is ``weight_range * clamp(w, -1, 1)`` with
 of the input plane, ``(x1, y1) = (0, 0)`` (no cell sits there: the cell centres are at ±0.5/9.5, ...), with
 the same LEO rule and scaling.
 
-Policy arrays (kind ``HYPERNEAT``):
+Policy arrays (kind ``HYPERNEAT``), n = 400:
 
 ``floats``  ``W[c, i]`` for output cell ``c`` and input cell ``i`` at ``c*400 + i`` (output-major), then
-            the 400 bias weights ``b[c]`` at ``160000 + c``.
-``ints``    ``[400, expressed links, expressed biases]``.
+            the 400 bias weights ``b[c]`` at ``160000 + c``. A lazy substrate (:func:`lazy_substrate`)
+            then holds ``[weight_range, leo_threshold, bias_x, bias_y]``, the compiled CPPN's floats and
+            its node tables, and its weights start unknown (NaN) until a decision decodes them.
+``ints``    ``[400, expressed links, expressed biases, mode, cppn floats, cppn ints, plan ints, table
+            floats]`` (mode 0 full, 1 lazy; the counts are -1 for a lazy substrate; the four lengths are
+            0 for a full one), then for a lazy one the compiled CPPN's ints and its decoding plan
+            (kat.policies.substrate_decode).
 
 Decision (:func:`substrate_action`): the candidates are the cells of the holder (action 0, hold) and of
 its teammates in sorted order (action k, pass to the k-th closest); the output node of candidate k has
@@ -42,7 +47,15 @@ import numpy as np
 
 from kat.policies import kinds
 from kat.policies.activations import IDS, THESIS_CPPN, register_thesis_activations
-from kat.policies.network import compile_network, network_outputs
+from kat.policies.network import compile_network
+from kat.policies.substrate_decode import (
+    bias_weight,
+    decode_all,
+    fill_tables,
+    grid_weight,
+    plan_cppn,
+    work_size,
+)
 from kat.policies.table import Policy
 
 # the BEV grid (kat.sim.observe.BEV_SIDE; not imported: kat.sim imports this module through decide)
@@ -53,7 +66,10 @@ N_CPPN_INPUTS = 4  # x1, y1, x2, y2 (no bias input: node biases)
 N_CPPN_OUTPUTS = 2  # weight, LEO
 WEIGHT_OUTPUT = 0
 LEO_OUTPUT = 1
-_HEADER = 3
+_HEADER = 8  # ints header (module doc)
+LAZY = 1  # ints[3]: weights decoded on demand
+_EAGER_SUPPORT = 3  # tabulate CPPN nodes of up to this many coordinates (20^3 values) for a full build
+_LAZY_SUPPORT = 2  # ... for a lazy substrate, which decodes far fewer than 160,000 weights
 
 # ---- the LEO locality seed (see add_leo_seed) ----
 SEED_GAUSS_WEIGHT = 1.0  # x1 -> Gx is +1, x2 -> Gx is -1 (Gx sees x1 - x2); the same for y
@@ -97,38 +113,6 @@ def cell_coordinates() -> np.ndarray:
     return np.column_stack([(idx % BEV_SIDE - half) / half, (idx // BEV_SIDE - half) / half])
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
-def _expressed_weight(w: float, leo: float, weight_range: float, leo_threshold: float) -> float:
-    if not leo > leo_threshold:  # NaN LEO: not expressed
-        return 0.0
-    if w != w:
-        return 0.0
-    return weight_range * max(-1.0, min(1.0, w))
-
-
-@nb.njit(cache=True, nogil=True)
-def _query_substrate(cf: np.ndarray, ci: np.ndarray, coords: np.ndarray, bias_x: float, bias_y: float,
-                     weight_range: float, leo_threshold: float, out: np.ndarray) -> None:
-    """Query the compiled CPPN (cf, ci) for every input -> output cell pair and every bias; fill out."""
-    n = coords.shape[0]
-    work = np.zeros(ci[0] + ci[2] + 1)
-    q = np.zeros(4)
-    r = np.zeros(ci[1])
-    for c in range(n):
-        q[2] = coords[c, 0]
-        q[3] = coords[c, 1]
-        row = c * n
-        for i in range(n):
-            q[0] = coords[i, 0]
-            q[1] = coords[i, 1]
-            network_outputs(cf, ci, q, work, r)
-            out[row + i] = _expressed_weight(r[0], r[1], weight_range, leo_threshold)
-        q[0] = bias_x
-        q[1] = bias_y
-        network_outputs(cf, ci, q, work, r)
-        out[n * n + c] = _expressed_weight(r[0], r[1], weight_range, leo_threshold)
-
-
 def _check_cppn_config(genome_config) -> None:
     if genome_config.num_inputs != N_CPPN_INPUTS or genome_config.num_outputs != N_CPPN_OUTPUTS:
         raise ValueError(f"a CPPN has {N_CPPN_INPUTS} inputs (x1, y1, x2, y2) and {N_CPPN_OUTPUTS} outputs "
@@ -142,17 +126,73 @@ def compile_cppn(cppn_genome, genome_config) -> Policy:
     return compile_network(cppn_genome, genome_config, -1, "cppn")
 
 
+def _decoder(cppn_genome, genome_config, max_support: int) -> tuple[Policy, np.ndarray, np.ndarray]:
+    """The compiled CPPN, its decoding plan and its filled node tables (kat.policies.substrate_decode)."""
+    cppn = compile_cppn(cppn_genome, genome_config)
+    plan, size = plan_cppn(cppn.ints, max_support)
+    tables = np.empty(size)
+    fill_tables(cppn.floats, cppn.ints, plan, tables)
+    return cppn, plan, tables
+
+
+def _full_ints(floats: np.ndarray) -> np.ndarray:
+    ints = np.zeros(_HEADER, dtype=np.int64)
+    ints[:3] = (N_CELLS, np.count_nonzero(floats[:N_LINKS]),
+                np.count_nonzero(floats[N_LINKS:N_LINKS + N_CELLS]))
+    return ints
+
+
 def build_substrate(cppn_genome, genome_config, params: SubstrateParams | Mapping | None = None,
                     name: str = "hyperneat") -> Policy:
-    """The substrate painted by ``cppn_genome``: a Policy of kind HYPERNEAT (layout in the module doc)."""
+    """The substrate painted by ``cppn_genome``, every weight decoded: a Policy of kind HYPERNEAT (layout in
+    the module doc). Bit-identical to one CPPN evaluation per query (kat.policies.substrate_decode)."""
     params = SubstrateParams.from_any(params)
-    cppn = compile_cppn(cppn_genome, genome_config)
-    floats = np.zeros(N_LINKS + N_CELLS)
-    _query_substrate(cppn.floats, cppn.ints, _COORDS, params.bias_x, params.bias_y, params.weight_range,
-                     params.leo_threshold, floats)
-    ints = np.array([N_CELLS, np.count_nonzero(floats[:N_LINKS]), np.count_nonzero(floats[N_LINKS:])],
-                    dtype=np.int64)
-    return Policy(kinds.HYPERNEAT, name, floats, ints, work=0)
+    cppn, plan, tables = _decoder(cppn_genome, genome_config, _EAGER_SUPPORT)
+    floats = np.full(N_LINKS + N_CELLS, np.nan)
+    decode_all(cppn.floats, cppn.ints, plan, tables, params.bias_x, params.bias_y, params.weight_range,
+               params.leo_threshold, floats)
+    return Policy(kinds.HYPERNEAT, name, floats, _full_ints(floats), work=N_CELLS)
+
+
+def lazy_substrate(cppn_genome, genome_config, params: SubstrateParams | Mapping | None = None,
+                   name: str = "hyperneat") -> Policy:
+    """The substrate of ``cppn_genome`` with no weight decoded yet: each decision decodes the weights it
+    reads (and keeps them), with the same result as :func:`build_substrate`'s. What the evolution loop
+    plays: a generation reads only a small part of each substrate."""
+    params = SubstrateParams.from_any(params)
+    cppn, plan, tables = _decoder(cppn_genome, genome_config, _LAZY_SUPPORT)
+    head = N_LINKS + N_CELLS
+    floats = np.empty(head + 4 + len(cppn.floats) + len(tables))
+    floats[:head] = np.nan
+    floats[head:head + 4] = (params.weight_range, params.leo_threshold, params.bias_x, params.bias_y)
+    floats[head + 4:head + 4 + len(cppn.floats)] = cppn.floats
+    floats[head + 4 + len(cppn.floats):] = tables
+    ints = np.concatenate([np.array([N_CELLS, -1, -1, LAZY, len(cppn.floats), len(cppn.ints), len(plan),
+                                     len(tables)], dtype=np.int64), cppn.ints, plan])
+    return Policy(kinds.HYPERNEAT, name, floats, ints, work=N_CELLS + work_size(cppn.ints))
+
+
+def is_lazy(policy: Policy) -> bool:
+    """Whether a HYPERNEAT policy decodes its weights on demand (:func:`lazy_substrate`)."""
+    return len(policy.ints) > 3 and int(policy.ints[3]) == LAZY
+
+
+def complete_substrate(policy: Policy) -> Policy:
+    """A lazy substrate with every weight decoded, as the full substrate :func:`build_substrate` returns
+    (the weights decoded so far are kept); a full substrate is returned unchanged."""
+    if not is_lazy(policy):
+        return policy
+    f, i = policy.floats, policy.ints
+    head = N_LINKS + N_CELLS
+    cf_len, ci_len, plan_len, tab_len = (int(v) for v in i[4:8])
+    cf = f[head + 4:head + 4 + cf_len]
+    tables = f[head + 4 + cf_len:head + 4 + cf_len + tab_len]
+    ci = i[_HEADER:_HEADER + ci_len]
+    plan = i[_HEADER + ci_len:_HEADER + ci_len + plan_len]
+    floats = f[:head].copy()
+    weight_range, leo_threshold, bias_x, bias_y = (float(v) for v in f[head:head + 4])
+    decode_all(cf, ci, plan, tables, bias_x, bias_y, weight_range, leo_threshold, floats)
+    return Policy(kinds.HYPERNEAT, policy.name, floats, _full_ints(floats), work=N_CELLS)
 
 
 def substrate_policy(weights: np.ndarray, bias: np.ndarray | None = None, name: str = "hyperneat") -> Policy:
@@ -165,41 +205,63 @@ def substrate_policy(weights: np.ndarray, bias: np.ndarray | None = None, name: 
     if b.shape != (N_CELLS,):
         raise ValueError(f"bias must have shape ({N_CELLS},), got {b.shape}")
     floats = np.concatenate([w.ravel(), b])
-    ints = np.array([N_CELLS, np.count_nonzero(w), np.count_nonzero(b)], dtype=np.int64)
-    return Policy(kinds.HYPERNEAT, name, floats, ints, work=0)
+    return Policy(kinds.HYPERNEAT, name, floats, _full_ints(floats), work=N_CELLS)
 
 
 def substrate_weights(policy: Policy) -> tuple[np.ndarray, np.ndarray]:
-    """Views of a HYPERNEAT policy's weights: ``W`` (400 x 400, ``W[out_cell, in_cell]``) and the biases."""
+    """Views of a HYPERNEAT policy's weights: ``W`` (400 x 400, ``W[out_cell, in_cell]``) and the biases
+    (NaN where a lazy substrate has not decoded them: see :func:`complete_substrate`)."""
     n = int(policy.ints[0])
     return policy.floats[:n * n].reshape(n, n), policy.floats[n * n:n * n + n]
 
 
 def output_activations(policy: Policy, bev: np.ndarray) -> np.ndarray:
     """All 400 substrate outputs for a BEV: bipolar_sigmoid(b + W @ bev) (for inspection and plots)."""
-    w, b = substrate_weights(policy)
+    w, b = substrate_weights(complete_substrate(policy))
     z = np.clip(4.9 * (b + w @ np.asarray(bev, dtype=np.float64)), -60.0, 60.0)
     return 2.0 / (1.0 + np.exp(-z)) - 1.0
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
 def substrate_action(floats: np.ndarray, ints: np.ndarray, bev: np.ndarray, cells: np.ndarray,
-                     n_keepers: int) -> int:
+                     n_keepers: int, work: np.ndarray) -> int:
     """Action of a substrate: the candidate cell (``cells[0]`` hold, ``cells[k]`` pass to the k-th closest
-    teammate) whose output sum ``b[c] + sum over nonzero bev[i] of W[c, i] * bev[i]`` is largest; ties go
-    to the lower action."""
+    teammate) whose output sum ``b[c] + sum over nonzero bev[i] of W[c, i] * bev[i]`` (in increasing i)
+    is largest; ties go to the lower action. A lazy substrate decodes (and stores in ``floats``) the
+    weights it reads for the first time. ``work``: the policy's work size (the nonzero cells, then the
+    CPPN's scratch)."""
     n = ints[0]
     bias_base = n * n
+    lazy = ints[3] == LAZY
+    p = bias_base + n
+    cf_len = ints[4]
+    ci_len = ints[5]
+    cf = floats[p + 4:p + 4 + cf_len]
+    tables = floats[p + 4 + cf_len:p + 4 + cf_len + ints[7]]
+    ci = ints[_HEADER:_HEADER + ci_len]
+    plan = ints[_HEADER + ci_len:_HEADER + ci_len + ints[6]]
+    scratch = work[n:]
+    nnz = 0
+    for i in range(n):
+        if bev[i] != 0.0:
+            work[nnz] = i
+            nnz += 1
     best = 0
     best_s = 0.0
     for k in range(n_keepers):
         c = cells[k]
         row = c * n
         s = floats[bias_base + c]
-        for i in range(n):
-            v = bev[i]
-            if v != 0.0:
-                s += floats[row + i] * v
+        if lazy and s != s:
+            s = bias_weight(cf, ci, c, floats[p + 2], floats[p + 3], floats[p], floats[p + 1], scratch)
+            floats[bias_base + c] = s
+        for j in range(nnz):
+            i = int(work[j])
+            w = floats[row + i]
+            if lazy and w != w:
+                w = grid_weight(cf, ci, plan, tables, i, c, floats[p], floats[p + 1], scratch)
+                floats[row + i] = w
+            s += w * bev[i]
         if k == 0 or s > best_s:
             best = k
             best_s = s
@@ -207,15 +269,17 @@ def substrate_action(floats: np.ndarray, ints: np.ndarray, bev: np.ndarray, cell
 
 
 @nb.njit(cache=True, nogil=True)
-def _action(floats: np.ndarray, ints: np.ndarray, bev: np.ndarray, cells: np.ndarray, n_keepers: int) -> int:
-    return substrate_action(floats, ints, bev, cells, n_keepers)
+def _action(floats: np.ndarray, ints: np.ndarray, bev: np.ndarray, cells: np.ndarray, n_keepers: int,
+            work: np.ndarray) -> int:
+    return substrate_action(floats, ints, bev, cells, n_keepers, work)
 
 
 def action_of(policy: Policy, bev: np.ndarray, cells: np.ndarray) -> int:
-    """:func:`substrate_action` from Python (for tests): K = len(cells)."""
+    """:func:`substrate_action` from Python (for tests): K = len(cells). A lazy policy keeps what it
+    decodes."""
     cells = np.ascontiguousarray(cells, dtype=np.int64)
     return int(_action(policy.floats, policy.ints, np.ascontiguousarray(bev, dtype=np.float64), cells,
-                       len(cells)))
+                       len(cells), np.zeros(max(policy.work, N_CELLS))))
 
 
 _COORDS = cell_coordinates()

@@ -9,7 +9,11 @@ import tempfile
 import time
 from pathlib import Path
 
+import numba as nb
 import numpy as np
+
+from kat.policies.network import network_outputs
+from kat.policies.substrate_decode import expressed_weight
 
 _OTHER_SECTIONS = {
     "NEAT": {"fitness_criterion": "max", "fitness_threshold": 1e12, "pop_size": 2,
@@ -36,6 +40,47 @@ def _config():
                              neat.DefaultStagnation, str(path))
     register_thesis_activations(config.genome_config)
     return config
+
+
+# ---- the reference: one full CPPN evaluation per query (kat's substrate decoder before issue #16) ----
+
+@nb.njit(cache=True, nogil=True)
+def _query_reference(cf: np.ndarray, ci: np.ndarray, coords: np.ndarray, bias_x: float, bias_y: float,
+                     weight_range: float, leo_threshold: float, out: np.ndarray) -> None:
+    n = coords.shape[0]
+    work = np.zeros(ci[0] + ci[2] + 1)
+    q = np.zeros(4)
+    r = np.zeros(ci[1])
+    for c in range(n):
+        q[2] = coords[c, 0]
+        q[3] = coords[c, 1]
+        row = c * n
+        for i in range(n):
+            q[0] = coords[i, 0]
+            q[1] = coords[i, 1]
+            network_outputs(cf, ci, q, work, r)
+            out[row + i] = expressed_weight(r[0], r[1], weight_range, leo_threshold)
+        q[0] = bias_x
+        q[1] = bias_y
+        network_outputs(cf, ci, q, work, r)
+        out[n * n + c] = expressed_weight(r[0], r[1], weight_range, leo_threshold)
+
+
+def build_substrate_reference(cppn_genome, genome_config, params=None, name: str = "hyperneat"):
+    """The substrate of ``cppn_genome`` by the reference decoder: 160,400 full CPPN evaluations, one
+    per query (the speed reference of :func:`bench_substrate` and the exactness reference of the tests)."""
+    from kat.policies import kinds
+    from kat.policies.substrate import N_CELLS, N_LINKS, SubstrateParams, cell_coordinates, compile_cppn
+    from kat.policies.table import Policy
+
+    params = SubstrateParams.from_any(params)
+    cppn = compile_cppn(cppn_genome, genome_config)
+    floats = np.zeros(N_LINKS + N_CELLS)
+    _query_reference(cppn.floats, cppn.ints, cell_coordinates(), params.bias_x, params.bias_y,
+                     params.weight_range, params.leo_threshold, floats)
+    ints = np.zeros(8, dtype=np.int64)
+    ints[:3] = (N_CELLS, np.count_nonzero(floats[:N_LINKS]), np.count_nonzero(floats[N_LINKS:]))
+    return Policy(kinds.HYPERNEAT, name, floats, ints, work=N_CELLS)
 
 
 def random_cppn(config, hidden: int, extra_links: int, key: int = 0):
