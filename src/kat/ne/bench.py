@@ -61,13 +61,27 @@ def bench_activation(n_genomes: int = 30, n_inputs: int = 2000, seed: int = 0, o
     return compiled / reference
 
 
+def _time_generation(to_policy, genomes, task: Task, trials: int, seed: int):
+    """(build seconds, total seconds, evaluation) of one generation."""
+    start = time.perf_counter()
+    policies = [to_policy(g) for g in genomes]
+    build = time.perf_counter() - start
+    ev = evaluate_policies(policies, task, SimParams(), trials, seed, 0)
+    return build, time.perf_counter() - start, ev
+
+
 def bench_generation(
     methods: list[str], tasks: list[str], pop_size: int, trials: int, seed: int, out=sys.stdout
 ) -> list[dict]:
-    """Wall time of evaluating one whole generation (policy builds + pop_size x trials episodes)."""
+    """Wall time of evaluating one whole generation (policy builds + pop_size x trials episodes); for
+    HyperNEAT also with the reference substrate decoder (every substrate fully decoded, one CPPN
+    evaluation per query) in the same run, the ratio and whether the results are identical."""
+    from kat.policies.substrate_bench import build_substrate_reference
+
     rows = []
     print(
-        f"{'method':<10} {'task':<5} {'build s':>8} {'episodes/s':>11} {'cycles/s':>11} {'mean hold s':>12}",
+        f"{'method':<10} {'task':<5} {'build s':>8} {'total s':>8} {'episodes/s':>11} {'cycles/s':>11} "
+        f"{'mean hold s':>12} {'ref s':>7} {'x ref':>6} {'same':>5}",
         file=out,
     )
     for method in methods:
@@ -77,24 +91,33 @@ def bench_generation(
             config, genomes = _population(method, settings, task, seed, 3)
             to_policy = controller(method, settings, task, config.genome_config)
             evaluate_policies([to_policy(genomes[0])], task, SimParams(), 1, seed, 0)  # compile
-            start = time.perf_counter()
-            policies = [to_policy(g) for g in genomes]
-            build = time.perf_counter() - start
-            ev = evaluate_policies(policies, task, SimParams(), trials, seed, 0)
-            total = time.perf_counter() - start
+            build, total, ev = _time_generation(to_policy, genomes, task, trials, seed)
+            ref_total, same = float("nan"), None
+            if method == "hyperneat":
+                def reference(genome, gc=config.genome_config):
+                    return build_substrate_reference(genome, gc)
+
+                _, ref_total, ref_ev = _time_generation(reference, genomes, task, trials, seed)
+                same = bool(np.array_equal(ref_ev.hold_seconds, ev.hold_seconds)
+                            and np.array_equal(ref_ev.passes, ev.passes))
             episodes = pop_size * trials
             row = {
                 "method": method,
                 "task": task.name,
                 "build_s": build,
+                "total_s": total,
                 "episodes_per_s": episodes / total,
                 "cycles_per_s": float(ev.hold_seconds.sum() * 10 * trials) / total,
                 "mean_hold_s": float(ev.hold_seconds.mean()),
+                "reference_s": ref_total,
+                "ratio": ref_total / total,
+                "same": same,
             }
             rows.append(row)
             print(
-                f"{method:<10} {task.name:<5} {build:>8.2f} {row['episodes_per_s']:>11,.0f} "
-                f"{row['cycles_per_s']:>11,.0f} {row['mean_hold_s']:>12.2f}",
+                f"{method:<10} {task.name:<5} {build:>8.2f} {total:>8.3f} {row['episodes_per_s']:>11,.0f} "
+                f"{row['cycles_per_s']:>11,.0f} {row['mean_hold_s']:>12.2f} {ref_total:>7.2f} "
+                f"{row['ratio']:>5.1f}x {'' if same is None else ('yes' if same else 'NO'):>5}",
                 file=out,
                 flush=True,
             )

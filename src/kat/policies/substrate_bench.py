@@ -1,9 +1,9 @@
-"""Benchmark of CPPN-to-substrate builds (160,000 + 400 CPPN queries per genome) for random CPPNs."""
+"""Benchmark of CPPN-to-substrate decoding (160,000 + 400 CPPN queries per genome) for random CPPNs,
+against the reference decoder (one full CPPN evaluation per query) kept here for that purpose."""
 
 from __future__ import annotations
 
 import random
-import statistics
 import sys
 import tempfile
 import time
@@ -104,45 +104,78 @@ def random_cppn(config, hidden: int, extra_links: int, key: int = 0):
     return genome
 
 
-def bench_substrate(hidden_sizes=(0, 4, 16, 48), repeats: int = 5, genomes: int = 3, seed: int = 0,
-                    out=sys.stdout) -> list[dict]:
-    """Build time (ms) of substrates from random CPPNs with the given numbers of hidden nodes (plus the
-    seed's two); the median over ``genomes`` x ``repeats`` builds. Returns the rows printed."""
-    from kat.policies.substrate import build_substrate, compile_cppn
-    from kat.sim.observe import BEV_CELLS
+def _best(fn, repeats: int, *args) -> tuple[float, object]:
+    """The fastest of ``repeats`` calls ``fn(*args)`` (seconds) and the last result."""
+    best, result = float("inf"), None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = fn(*args)
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def bench_substrate(hidden_sizes=(0, 4, 16, 48), repeats: int = 3, genomes: int = 3, seed: int = 0,
+                    task: str = "3v2", trials: int = 30, out=sys.stdout) -> list[dict]:
+    """Substrate cost per genome for random CPPNs with the given numbers of hidden nodes (plus the LEO
+    seed's two), in this process: the reference decoder (one CPPN evaluation per query), the fast full
+    build, and what a generation pays for a lazy substrate (its build plus the weights its ``trials``
+    episodes in ``task`` decode: the lazy evaluation's time minus the same episodes on the fully built
+    substrate). Each figure is the fastest of ``repeats``, averaged over ``genomes`` CPPNs; ratios are
+    reference / new. Returns the rows printed."""
+    from kat.policies.substrate import N_CELLS, N_LINKS, build_substrate, lazy_substrate
+    from kat.policies.table import PolicyTable
+    from kat.sim.batch import evaluate
 
     config = _config()
+    gc = config.genome_config
     random.seed(seed)
     rows = []
-    print(f"{'hidden':>6} {'nodes':>6} {'links':>6} {'compile ms':>11} {'build ms':>9} {'ns/query':>9} "
-          f"{'expressed':>10}", file=out)
+    print(f"substrate cost per genome, ms (reference: one CPPN evaluation per query; lazy: build + the "
+          f"weights {trials} episodes of {task} decode)", file=out)
+    print(f"{'hidden':>6} {'nodes':>6} {'links':>6} {'ref ms':>8} {'full ms':>8} {'x ref':>6} "
+          f"{'lazy ms':>8} {'x ref':>6} {'decoded':>8} {'same':>5}", file=out)
+    queries = N_LINKS + N_CELLS
+    episode_index = np.arange(trials, dtype=np.int64)
+
+    def play(policy) -> tuple[float, PolicyTable, object]:
+        def run():
+            table = PolicyTable.pack([policy])  # a fresh copy: a lazy one starts undecoded every time
+            return table, evaluate(task, table, trials, seed, episode_index=episode_index)
+        t, (table, result) = _best(run, repeats)
+        return t, table, result
+
     first = True
     for hidden in hidden_sizes:
-        compile_times, build_times, nodes, links, expressed = [], [], [], [], []
+        cols = {k: [] for k in ("nodes", "links", "ref", "full", "lazy", "decoded")}
+        same = True
         for g in range(genomes):
             genome = random_cppn(config, hidden, 2 * hidden, key=g)
             if first:  # load or compile the kernels outside the timing
-                build_substrate(genome, config.genome_config)
+                play(lazy_substrate(genome, gc))
+                play(build_substrate(genome, gc))
                 first = False
-            for _ in range(repeats):
-                start = time.perf_counter()
-                compile_cppn(genome, config.genome_config)
-                compile_times.append(time.perf_counter() - start)
-                start = time.perf_counter()
-                policy = build_substrate(genome, config.genome_config)
-                build_times.append(time.perf_counter() - start)
-            enabled = [cg for cg in genome.connections.values() if cg.enabled]
-            nodes.append(len(genome.nodes))
-            links.append(len(enabled))
-            expressed.append(int(policy.ints[1] + policy.ints[2]) / (BEV_CELLS * (BEV_CELLS + 1)))
-        build = statistics.median(build_times)
-        row = {"hidden": hidden, "nodes": float(np.mean(nodes)), "links": float(np.mean(links)),
-               "compile_ms": 1e3 * statistics.median(compile_times), "build_ms": 1e3 * build,
-               "ns_per_query": 1e9 * build / (BEV_CELLS * (BEV_CELLS + 1)),
-               "expressed": float(np.mean(expressed))}
+            t_ref, ref = _best(build_substrate_reference, repeats, genome, gc)
+            t_full, full = _best(build_substrate, repeats, genome, gc)
+            t_build, lazy = _best(lazy_substrate, repeats, genome, gc)
+            t_lazy_play, table, lazy_result = play(lazy)
+            t_full_play, _, full_result = play(full)
+            same &= bool(np.array_equal(ref.floats, full.floats)
+                         and np.array_equal(lazy_result.hold_cycles, full_result.hold_cycles))
+            decoded = table.floats[table.f_off[0]:table.f_off[0] + queries]
+            cols["nodes"].append(len(genome.nodes))
+            cols["links"].append(sum(cg.enabled for cg in genome.connections.values()))
+            cols["ref"].append(t_ref)
+            cols["full"].append(t_full)
+            cols["lazy"].append(t_build + max(0.0, t_lazy_play - t_full_play))
+            cols["decoded"].append(np.count_nonzero(~np.isnan(decoded)) / queries)
+        m = {k: float(np.mean(v)) for k, v in cols.items()}
+        row = {"hidden": hidden, "nodes": m["nodes"], "links": m["links"], "reference_ms": 1e3 * m["ref"],
+               "full_ms": 1e3 * m["full"], "full_ratio": m["ref"] / m["full"], "lazy_ms": 1e3 * m["lazy"],
+               "lazy_ratio": m["ref"] / m["lazy"], "decoded": m["decoded"], "same": same}
         rows.append(row)
-        print(f"{hidden:>6} {row['nodes']:>6.1f} {row['links']:>6.1f} {row['compile_ms']:>11.3f} "
-              f"{row['build_ms']:>9.2f} {row['ns_per_query']:>9.1f} {row['expressed']:>10.3f}", file=out,
+        print(f"{hidden:>6} {row['nodes']:>6.1f} {row['links']:>6.1f} {row['reference_ms']:>8.2f} "
+              f"{row['full_ms']:>8.2f} {row['full_ratio']:>5.1f}x {row['lazy_ms']:>8.3f} "
+              f"{row['lazy_ratio']:>5.0f}x {row['decoded']:>8.3f} {'yes' if same else 'NO':>5}", file=out,
               flush=True)
     return rows
 

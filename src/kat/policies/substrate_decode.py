@@ -211,7 +211,7 @@ def expressed_weight(w: float, leo: float, weight_range: float, leo_threshold: f
     return weight_range * max(-1.0, min(1.0, w))
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, nogil=True, inline="always")
 def grid_weight(cf: np.ndarray, ci: np.ndarray, plan: np.ndarray, tables: np.ndarray, i: int, c: int,
                 weight_range: float, leo_threshold: float, work: np.ndarray) -> float:
     """``W[c, i]``: the weight from input cell ``i`` to output cell ``c`` (``work``: at least the CPPN's
