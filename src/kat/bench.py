@@ -97,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     td.add_argument("--episodes", type=int, default=3000, help="learning episodes per measurement")
     td.add_argument("--repeats", type=int, default=3, help="timings per task; the best is shown")
     td.add_argument("--seed", type=int, default=0)
+    ovh = sub.add_parser("overhead", help="fixed cost of one workflow job versus a bare interpreter")
+    ovh.add_argument("--repeats", type=int, default=5, help="fresh processes per measurement (median)")
     args = parser.parse_args(argv)
     if args.what == "sim":
         if args.episodes < 1 or args.reference_episodes < 1 or args.repeats < 1:
@@ -114,6 +116,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.episodes < 1 or args.repeats < 1:
             parser.error("--episodes and --repeats must be positive")
         bench_td(args.tasks, args.episodes, args.repeats, args.seed, args.algorithm)
+    elif args.what == "overhead":
+        from kat.overhead import bench_overhead
+
+        bench_overhead(max(1, args.repeats))
     return 0
 
 

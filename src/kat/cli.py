@@ -87,6 +87,30 @@ def cmd_cells(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_estimate(args: argparse.Namespace) -> int:
+    """Predict a study's wall time and core-hours from a short calibration on this machine."""
+    from kat.estimate import estimate
+
+    if args.cores < 1 or args.generations < 1 or args.td_episodes < 1:
+        raise SystemExit("kat estimate: --cores, --generations and --td-episodes must be at least 1")
+    estimate(args.config, args.cores, args.generations, args.td_episodes)
+    return 0
+
+
+def add_estimate_parser(sub) -> None:
+    from kat.cli_types import study_config
+
+    est = sub.add_parser("estimate", help="predict a study's wall time and core-hours on this machine")
+    est.add_argument("--config", default="config/config.yaml", type=study_config,
+                     help="the study's configuration (checked in full before the calibration)")
+    est.add_argument("--cores", type=int, default=2, help="cores the workflow runs on (snakemake --cores)")
+    est.add_argument("--generations", type=int, default=3,
+                     help="calibration generations per NE method and task")
+    est.add_argument("--td-episodes", type=int, default=300,
+                     help="calibration episodes per TD algorithm and task")
+    est.set_defaults(func=cmd_estimate)
+
+
 def add_cells_parser(sub) -> None:
     from kat.cli_types import study_config
 
@@ -127,6 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_provenance_parser(sub)
     add_verify_parser(sub)
     add_cells_parser(sub)
+    add_estimate_parser(sub)
     add_analyse_parser(sub)
 
     from kat.td.cli import add_td_parser

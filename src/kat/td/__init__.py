@@ -6,12 +6,29 @@ episodes), :func:`run_td` (one run's artifacts), :func:`load_run`, :func:`transf
 :func:`transfer_metrics`. Choices and sources: docs/fidelity.md, "TD learning".
 """
 
-from kat.td.config import TDConfig, default_episodes
-from kat.td.learn import Learner
-from kat.td.metrics import transfer_metrics
-from kat.td.run import TDRunSpec, Transfer, load_run, run_td
-from kat.td.tiles import TileCoding
-from kat.td.transfer import transfer_weights
+from importlib import import_module
+
+# Exported lazily (PEP 562): importing kat.td.config (as every study does, e.g. an NE job) must not import
+# the learner, the runs and pandas.
+_EXPORTS = {
+    "TDConfig": "kat.td.config",
+    "default_episodes": "kat.td.config",
+    "Learner": "kat.td.learn",
+    "transfer_metrics": "kat.td.metrics",
+    "TDRunSpec": "kat.td.run",
+    "Transfer": "kat.td.run",
+    "load_run": "kat.td.run",
+    "run_td": "kat.td.run",
+    "TileCoding": "kat.td.tiles",
+    "transfer_weights": "kat.td.transfer",
+}
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'kat.td' has no attribute {name!r}")
+
 
 __all__ = [
     "Learner",

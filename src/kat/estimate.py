@@ -1,0 +1,228 @@
+"""``kat estimate --config FILE [--cores N]``: a study's wall time and core-hours, predicted from a short
+calibration on this machine.
+
+The calibration measures, in this process and at the study's own settings:
+
+* per NE method and task: the wall time of one generation (pop_size x trials episodes, policy builds,
+  selection and reproduction), from a short evolution of ``--generations`` generations (the first
+  calibration run also loads the compiled kernels, and is not counted);
+* per TD algorithm and task: the time of one learning episode, from a short run of ``--td-episodes``;
+* per task: the time of one baseline episode (the hand-coded policy);
+* the fixed cost of one job (kat.overhead: a tiny NE cell in a fresh process, minus nothing: it is what
+  every job pays before and after its science) and of one analysis job (importing the analysis stack).
+
+A run's predicted cost is its job cost plus its generations (episodes) times the calibrated cost; the
+wall time schedules every job of the study's DAG (a bt run after its source run, the analysis after
+everything) on N cores, longest ready job first, as Snakemake's scheduler roughly does.
+
+What this leaves out, and why the check against a real run matters: evolved keepers hold the ball
+longer than the early generations calibrated here, so later generations (and bt runs, which start from
+evolved populations) cost more; TD episodes lengthen as the keepers learn. The README states how the
+estimate compared with a measured run.
+"""
+
+from __future__ import annotations
+
+import heapq
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+import yaml
+
+from kat.study import Study
+
+
+@dataclass
+class Calibration:
+    """Measured unit costs (seconds)."""
+
+    ne_generation: dict[tuple[str, str], float] = field(default_factory=dict)  # (method, task)
+    td_episode: dict[tuple[str, str], float] = field(default_factory=dict)  # (algorithm, task)
+    baseline_episode: dict[str, float] = field(default_factory=dict)  # task
+    job_overhead: float = 0.0
+    analysis_job: float = 0.0
+    seconds: float = 0.0  # the calibration's own wall time
+
+
+@dataclass(frozen=True)
+class Job:
+    name: str
+    kind: str  # ne, td, baselines, aggregate, analysis
+    seconds: float
+    after: tuple[str, ...] = ()
+
+
+def _say(progress: TextIO | None, text: str) -> None:
+    if progress is not None:
+        print(f"[estimate] {text}", file=progress, flush=True)
+
+
+def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], generations: int = 3,
+              td_episodes: int = 300, baseline_episodes: int = 200, repeats: int = 2,
+              progress: TextIO | None = sys.stderr) -> Calibration:
+    """Measure the unit costs of ``study`` on this machine (one core)."""
+    from kat.ne.run import RunSpec, evolve
+    from kat.overhead import measure
+    from kat.sim import evaluate
+    from kat.sim.task import Task
+    from kat.td.run import TDRunSpec, learn_run
+
+    start = time.perf_counter()
+    cal = Calibration()
+    ne_tasks = [study.source_task, *study.target_tasks]
+    for method in study.methods:
+        # load the compiled kernels (and neat-python) outside the timing
+        evolve(RunSpec(method, "os", study.source_task, 0, 1, study.ne, study.sim), None, progress=None)
+        for task in ne_tasks:
+            t0 = time.perf_counter()
+            evolve(RunSpec(method, "os", task, 0, generations, study.ne, study.sim), None, progress=None)
+            cal.ne_generation[(method, task)] = (time.perf_counter() - t0) / generations
+            _say(progress, f"NE {method} {task}: {cal.ne_generation[(method, task)]:.3f} s per generation "
+                           f"({study.ne.pop_size} x {study.ne.trials} episodes)")
+    for algorithm in study.algorithms:
+        config = study.td.replace(algorithm=algorithm)
+        learn_run(TDRunSpec(study.source_task, 0, config, min(td_episodes, 50), study.sim), progress=None)
+        for task in ne_tasks:
+            t0 = time.perf_counter()
+            learn_run(TDRunSpec(task, 0, config, td_episodes, study.sim), progress=None)
+            cal.td_episode[(algorithm, task)] = (time.perf_counter() - t0) / td_episodes
+            _say(progress, f"TD {algorithm} {task}: {1e3 * cal.td_episode[(algorithm, task)]:.3f} ms per "
+                           f"learning episode")
+    for task in tasks:
+        name = Task.parse(task).name
+        evaluate(name, "handcoded", 4, 0, study.sim)
+        t0 = time.perf_counter()
+        for policy in baseline_policies:
+            evaluate(name, policy, baseline_episodes, 0, study.sim)
+        cal.baseline_episode[name] = (time.perf_counter() - t0) / (baseline_episodes * len(baseline_policies))
+    _say(progress, "baselines: " + ", ".join(f"{t} {1e6 * v:.0f} us" for t, v in cal.baseline_episode.items())
+         + " per episode")
+    overhead = measure(repeats, study.methods[0])
+    cal.job_overhead = overhead["job_s"]
+    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} s (tiny NE cell in a fresh process; a bare "
+                   f"interpreter {overhead['bare_s']:.2f} s)")
+    cal.analysis_job = _analysis_job_cost(repeats)
+    _say(progress, f"one analysis job: {cal.analysis_job:.2f} s (a fresh process importing the analysis "
+                   f"stack)")
+    cal.seconds = time.perf_counter() - start
+    return cal
+
+
+def _analysis_job_cost(repeats: int) -> float:
+    import statistics
+    import subprocess
+
+    code = "import kat.analysis.figures, kat.analysis.catalogue, kat.provenance"
+    times = []
+    for r in range(repeats + 1):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], check=True)
+        if r:
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episodes: int) -> list[Job]:
+    """Every job of the study's workflow with its predicted cost and the jobs it waits for."""
+    from kat.analysis.catalogue import table_ids
+    from kat.analysis.figures import expected_figure_files
+    from kat.sim.task import Task
+
+    jobs = []
+    for c in study.ne_cells():
+        gens = study.ne_generations(c["transfer"])
+        name = f"ne/{c['method']}/{c['variant']}/{c['task']}/{c['transfer']}/{c['seed']}"
+        after = ()
+        if c["transfer"] == "bt":
+            after = (f"ne/{c['method']}/{c['variant']}/{study.source_task}/source/{c['seed']}",)
+        jobs.append(Job(name, "ne", cal.job_overhead + gens * cal.ne_generation[(c["method"], c["task"])],
+                        after))
+    for c in study.td_cells():
+        episodes = study.td_episodes(c["transfer"])
+        name = f"td/{c['algorithm']}/{c['task']}/{c['transfer']}/{c['seed']}"
+        after = ()
+        if c["transfer"] == "bt":
+            after = (f"td/{c['algorithm']}/{study.source_task}/source/{c['seed']}",)
+        jobs.append(Job(name, "td", cal.job_overhead + episodes * cal.td_episode[(c["algorithm"], c["task"])],
+                        after))
+    for task in tasks:
+        name = Task.parse(task).name
+        jobs.append(Job(f"baselines/{name}", "baselines",
+                        cal.job_overhead + baseline_episodes * 3 * cal.baseline_episode[name]))
+    runs = tuple(j.name for j in jobs if j.kind in ("ne", "td"))
+    jobs.append(Job("aggregate", "aggregate", cal.analysis_job, runs))
+    n_analysis = len(table_ids(study.target_tasks)) + 2 + len({Path(f).stem for f in expected_figure_files(
+        list(study.target_tasks), list(study.variants), list(study.methods), list(study.algorithms))})
+    for k in range(n_analysis):
+        jobs.append(Job(f"analysis/{k}", "analysis", cal.analysis_job, ("aggregate",)))
+    return jobs
+
+
+def schedule(jobs: list[Job], cores: int) -> float:
+    """Wall time of the jobs on ``cores`` cores: a ready job (its dependencies done) starts on the first
+    free core, the longest ready job first."""
+    waiting = {j.name: set(j.after) for j in jobs}
+    by_name = {j.name: j for j in jobs}
+    dependants: dict[str, list[str]] = {}
+    for j in jobs:
+        for a in j.after:
+            dependants.setdefault(a, []).append(j.name)
+    ready = [(-j.seconds, j.name) for j in jobs if not j.after]
+    heapq.heapify(ready)
+    running: list[tuple[float, str]] = []
+    now = 0.0
+    while ready or running:
+        while ready and len(running) < cores:
+            _, name = heapq.heappop(ready)
+            heapq.heappush(running, (now + by_name[name].seconds, name))
+        now, done = heapq.heappop(running)
+        for d in dependants.get(done, ()):
+            waiting[d].discard(done)
+            if not waiting[d]:
+                heapq.heappush(ready, (-by_name[d].seconds, d))
+    return now
+
+
+def _hms(seconds: float) -> str:
+    h, rest = divmod(int(round(seconds)), 3600)
+    m, s = divmod(rest, 60)
+    return f"{h} h {m:02d} min" if h else f"{m} min {s:02d} s"
+
+
+def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episodes: int = 300,
+             progress: TextIO | None = sys.stderr, out: TextIO = sys.stdout) -> dict:
+    """Calibrate on this machine, then print and return the study's predicted cost."""
+    config = yaml.safe_load(Path(config_path).read_text()) or {}
+    study = Study.from_config(config)
+    tasks = list(config.get("tasks") or [study.source_task, *study.target_tasks])
+    baselines = config.get("baselines") or {}
+    policies = list(baselines.get("policies", ["hold", "random", "handcoded"]))
+    baseline_episodes = int(baselines.get("episodes", 1000))
+    _say(progress, f"calibrating {config_path} on this machine ({generations} generations per NE method and "
+                   f"task, {td_episodes} episodes per TD algorithm and task) ...")
+    cal = calibrate(study, tasks, policies, generations, td_episodes, progress=progress)
+    _say(progress, f"calibration took {cal.seconds:.0f} s")
+    jobs = study_jobs(study, cal, tasks, baseline_episodes)
+    kinds = {}
+    for j in jobs:
+        n, s = kinds.get(j.kind, (0, 0.0))
+        kinds[j.kind] = (n + 1, s + j.seconds)
+    total = sum(j.seconds for j in jobs)
+    wall = schedule(jobs, cores)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{config_path}: {len(jobs)} jobs, {total / 3600:.2f} core-hours; wall time on {cores} core(s): "
+          f"{_hms(wall)} (calibrated at load average {load:.1f} on {os.cpu_count()} cores)", file=out)
+    for kind, (n, s) in kinds.items():
+        print(f"  {kind:<10} {n:>5} jobs {s / 3600:>8.2f} core-hours ({100 * s / total:.0f} %)", file=out)
+    for method in study.methods:
+        ne = [j for j in jobs if j.kind == "ne" and j.name.startswith(f"ne/{method}/")]
+        print(f"  NE {method:<10} {sum(j.seconds for j in ne) / 3600:>8.2f} core-hours", file=out)
+    overhead = len(jobs) * cal.job_overhead
+    print(f"  fixed job cost {cal.job_overhead:.2f} s x {len(jobs)} jobs = {overhead / 3600:.2f} core-hours",
+          file=out)
+    return {"jobs": len(jobs), "core_hours": total / 3600, "wall_s": wall, "cores": cores,
+            "calibration": cal, "by_kind": kinds}

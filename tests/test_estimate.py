@@ -1,0 +1,55 @@
+"""kat estimate: the job list of a study and the schedule model (the calibration itself is measured
+by ``kat estimate``, not here: it times real runs)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from kat.estimate import Calibration, Job, schedule, study_jobs
+from kat.study import Study
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_schedule_respects_dependencies_and_cores():
+    jobs = [Job("a", "ne", 3.0), Job("b", "ne", 2.0), Job("c", "ne", 1.0, ("a",))]
+    assert schedule(jobs, 1) == pytest.approx(6.0)
+    assert schedule(jobs, 2) == pytest.approx(4.0)  # a and b at once, c after a
+    assert schedule(jobs, 8) == pytest.approx(4.0)  # the critical path a -> c
+    # longest ready job first: 4 jobs of 3, 3, 2, 2 on 2 cores take 5, not 6
+    assert schedule([Job(str(k), "td", s) for k, s in enumerate((2.0, 3.0, 2.0, 3.0))], 2) == 5.0
+
+
+def _flat_calibration(study: Study, tasks) -> Calibration:
+    cal = Calibration(job_overhead=1.0, analysis_job=2.0)
+    for task in (study.source_task, *study.target_tasks):
+        for m in study.methods:
+            cal.ne_generation[(m, task)] = 0.5
+        for a in study.algorithms:
+            cal.td_episode[(a, task)] = 0.001
+    cal.baseline_episode = {t: 0.0001 for t in tasks}
+    return cal
+
+
+def test_the_default_study_job_list():
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    study = Study.from_config(config)
+    cal = _flat_calibration(study, config["tasks"])
+    jobs = study_jobs(study, cal, config["tasks"], 1000)
+    kinds = {}
+    for j in jobs:
+        kinds[j.kind] = kinds.get(j.kind, 0) + 1
+    assert kinds["ne"] == len(study.ne_cells()) == 2 * 5 * 5 * 11
+    assert kinds["td"] == len(study.td_cells()) == 2 * 5 * 11
+    assert kinds["baselines"] == 6 and kinds["aggregate"] == 1 and kinds["analysis"] > 30
+    by_name = {j.name: j for j in jobs}
+    bt = by_name["ne/hyperneat/ons/6v5/bt/03"]
+    assert bt.after == ("ne/hyperneat/ons/3v2/source/03",) and bt.seconds == pytest.approx(1.0 + 8 * 0.5)
+    assert by_name["ne/neat/os/3v2/source/00"].seconds == pytest.approx(1.0 + 4 * 0.5)
+    assert by_name["td/q/4v3/nt/01"].seconds == pytest.approx(1.0 + 1200 * 0.001)
+    total = sum(j.seconds for j in jobs)
+    wall = schedule(jobs, 2)
+    assert total / 2 <= wall <= total / 2 + max(j.seconds for j in jobs) + 2.0  # list scheduling bound
