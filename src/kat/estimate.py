@@ -35,6 +35,11 @@ import yaml
 
 from kat.study import Study
 
+# CPU seconds of Snakemake's preamble in every `script:` job (`from snakemake import script` and unpickling
+# the job's object): measured here as 0.4-0.5 s (`python -c "from snakemake import script"`), not
+# recalibrated on every estimate
+_SNAKEMAKE_JOB_CPU = 0.45
+
 
 @dataclass
 class Calibration:
@@ -46,6 +51,7 @@ class Calibration:
     job_overhead: float = 0.0
     analysis_job: float = 0.0
     seconds: float = 0.0  # the calibration's own wall time
+    wall_per_cpu: float = 1.0  # the calibration's wall time per CPU second (> 1 on a loaded machine)
 
 
 @dataclass(frozen=True)
@@ -71,59 +77,71 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
     from kat.sim.task import Task
     from kat.td.run import TDRunSpec, learn_run
 
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     cal = Calibration()
+    timed_wall = timed_cpu = 0.0
     ne_tasks = [study.source_task, *study.target_tasks]
     for method in study.methods:
         # load the compiled kernels (and neat-python) outside the timing
         evolve(RunSpec(method, "os", study.source_task, 0, 1, study.ne, study.sim), None, progress=None)
         for task in ne_tasks:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             evolve(RunSpec(method, "os", task, 0, generations, study.ne, study.sim), None, progress=None)
-            cal.ne_generation[(method, task)] = (time.perf_counter() - t0) / generations
+            cal.ne_generation[(method, task)] = (time.process_time() - c0) / generations
+            timed_wall += time.perf_counter() - t0
+            timed_cpu += time.process_time() - c0
             _say(progress, f"NE {method} {task}: {cal.ne_generation[(method, task)]:.3f} s per generation "
                            f"({study.ne.pop_size} x {study.ne.trials} episodes)")
     for algorithm in study.algorithms:
         config = study.td.replace(algorithm=algorithm)
         learn_run(TDRunSpec(study.source_task, 0, config, min(td_episodes, 50), study.sim), progress=None)
         for task in ne_tasks:
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             learn_run(TDRunSpec(task, 0, config, td_episodes, study.sim), progress=None)
-            cal.td_episode[(algorithm, task)] = (time.perf_counter() - t0) / td_episodes
+            cal.td_episode[(algorithm, task)] = (time.process_time() - t0) / td_episodes
             _say(progress, f"TD {algorithm} {task}: {1e3 * cal.td_episode[(algorithm, task)]:.3f} ms per "
                            f"learning episode")
     for task in tasks:
         name = Task.parse(task).name
         evaluate(name, "handcoded", 4, 0, study.sim)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for policy in baseline_policies:
             evaluate(name, policy, baseline_episodes, 0, study.sim)
-        cal.baseline_episode[name] = (time.perf_counter() - t0) / (baseline_episodes * len(baseline_policies))
+        cal.baseline_episode[name] = (time.process_time() - t0) / (baseline_episodes * len(baseline_policies))
     _say(progress, "baselines: " + ", ".join(f"{t} {1e6 * v:.0f} us" for t, v in cal.baseline_episode.items())
          + " per episode")
     overhead = measure(repeats, study.methods[0])
-    cal.job_overhead = overhead["job_s"]
-    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} s (tiny NE cell in a fresh process; a bare "
-                   f"interpreter {overhead['bare_s']:.2f} s)")
+    cal.job_overhead = overhead["job_cpu_s"] + _SNAKEMAKE_JOB_CPU
+    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s (a tiny NE cell in a fresh process "
+                   f"{overhead['job_cpu_s']:.2f} CPU s, {overhead['job_s']:.2f} s wall, plus Snakemake's "
+                   f"script preamble {_SNAKEMAKE_JOB_CPU:.2f} s)")
     cal.analysis_job = _analysis_job_cost(repeats)
     _say(progress, f"one analysis job: {cal.analysis_job:.2f} s (a fresh process importing the analysis "
                    f"stack)")
     cal.seconds = time.perf_counter() - start
+    cal.wall_per_cpu = max(1.0, timed_wall / max(timed_cpu, 1e-9))
+    _say(progress, f"calibration: {cal.seconds:.0f} s wall, {time.process_time() - start_cpu:.0f} CPU s in "
+                   f"this process; NE runs took {cal.wall_per_cpu:.2f} s wall per CPU second")
     return cal
 
 
 def _analysis_job_cost(repeats: int) -> float:
+    """CPU seconds of a fresh process that imports the analysis stack (what every analysis job pays),
+    plus Snakemake's script preamble."""
+    import resource
     import statistics
     import subprocess
 
     code = "import kat.analysis.figures, kat.analysis.catalogue, kat.provenance"
     times = []
     for r in range(repeats + 1):
-        t0 = time.perf_counter()
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        c0 = usage.ru_utime + usage.ru_stime
         subprocess.run([sys.executable, "-c", code], check=True)
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
         if r:
-            times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+            times.append(usage.ru_utime + usage.ru_stime - c0)
+    return statistics.median(times) + _SNAKEMAKE_JOB_CPU
 
 
 def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episodes: int) -> list[Job]:
@@ -214,8 +232,10 @@ def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episo
     total = sum(j.seconds for j in jobs)
     wall = schedule(jobs, cores)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"{config_path}: {len(jobs)} jobs, {total / 3600:.2f} core-hours; wall time on {cores} core(s): "
-          f"{_hms(wall)} (calibrated at load average {load:.1f} on {os.cpu_count()} cores)", file=out)
+    print(f"{config_path}: {len(jobs)} jobs, {total / 3600:.2f} core-hours (CPU); wall time on {cores} "
+          f"idle core(s): {_hms(wall)}; at the CPU share this calibration got (load average {load:.1f} on "
+          f"{os.cpu_count()} cores, {cal.wall_per_cpu:.2f} s wall per CPU s): "
+          f"{_hms(wall * cal.wall_per_cpu)}", file=out)
     for kind, (n, s) in kinds.items():
         print(f"  {kind:<10} {n:>5} jobs {s / 3600:>8.2f} core-hours ({100 * s / total:.0f} %)", file=out)
     for method in study.methods:
@@ -225,4 +245,5 @@ def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episo
     print(f"  fixed job cost {cal.job_overhead:.2f} s x {len(jobs)} jobs = {overhead / 3600:.2f} core-hours",
           file=out)
     return {"jobs": len(jobs), "core_hours": total / 3600, "wall_s": wall, "cores": cores,
+            "loaded_wall_s": wall * cal.wall_per_cpu,
             "calibration": cal, "by_kind": kinds}
