@@ -128,6 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     from kat.ne.learning_bench import add_parser as add_learning_parser
 
     add_learning_parser(sub)
+    ovh = sub.add_parser("overhead", help="fixed cost of one workflow job versus a bare interpreter")
+    ovh.add_argument("--repeats", type=int, default=5, help="fresh processes per measurement (median)")
     args = parser.parse_args(argv)
     if args.what == "learning":
         from kat.ne.learning_bench import main_learning
@@ -154,6 +156,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.episodes < 1 or args.repeats < 1:
             parser.error("--episodes and --repeats must be positive")
         bench_td(args.tasks, args.episodes, args.repeats, args.seed, args.algorithm)
+    elif args.what == "overhead":
+        from kat.overhead import bench_overhead
+
+        bench_overhead(max(1, args.repeats))
     return 0
 
 
