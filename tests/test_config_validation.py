@@ -29,7 +29,6 @@ from kat.validation import (
     TOP_LEVEL,
     ConfigError,
     check_config,
-    checkpoint_settings,
     validate_config,
 )
 
@@ -262,11 +261,14 @@ def test_every_shipped_config_is_valid(path):
 
 
 def test_shipped_checkpoint_settings():
-    assert checkpoint_settings(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())) == {
-        "ne_every": 5, "td_every": 10}
-    assert checkpoint_settings(yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())) == {
-        "ne_every": 10, "td_every": 10}
-    assert checkpoint_settings(tiny()) == CHECKPOINT_DEFAULTS == {"ne_every": 5, "td_every": 10}
+    def intervals(config: dict) -> tuple[int, int]:
+        study = Study.from_config(config)
+        return study.ne_checkpoint_every, study.td_checkpoint_every
+
+    assert intervals(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())) == (5, 10)
+    assert intervals(yaml.safe_load((ROOT / "config" / "thesis.yaml").read_text())) == (10, 10)
+    assert intervals(tiny()) == tuple(CHECKPOINT_DEFAULTS.values()) == (5, 10)
+    assert intervals(edited(("checkpoints", {"td_every": 0}))) == (5, 0)
 
 
 def test_snakemake_fills_in_the_checkpoint_defaults_from_the_schema():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from kat.ne.neat_config import CappedReproduction
+from kat.ne.neat_config import CappedReproduction, genome_section, make_config
 from kat.ne.run import RunSpec, evolve, load_population, write_run
 from kat.ne.settings import NESettings
 from kat.ne.species_control import SpeciesControl
@@ -106,11 +106,29 @@ def test_species_control_moves_the_threshold_and_prunes():
     assert not control.pruning and _Config.genome_config.conn_add_prob == 0.1
 
 
+def _reproduction(settings: NESettings):
+    from neat.reporting import ReporterSet
+
+    config = make_config(settings, genome_section(settings, 13, 3, "sigmoid"))
+    return config.reproduction_type(config.reproduction_config, ReporterSet(), None)
+
+
 def test_species_size_cap():
-    reproduction = CappedReproduction.__new__(CappedReproduction)
-    CappedReproduction.max_species_size = 30
-    spawn = reproduction._adjust_spawn_exact([100, 30, 20], 150, 2)
-    assert sum(spawn) == 150 and max(spawn) <= 30 or len(spawn) * 30 < 150
+    reproduction = _reproduction(NESettings(max_species_size=30))
+    # six species can hold 150 at 30 each: the excess of the first goes to the smallest below the cap
+    spawn = reproduction._adjust_spawn_exact([100, 10, 10, 10, 10, 10], 150, 2)
+    assert spawn == [30, 24, 24, 24, 24, 24]
+    # three cannot (3 x 30 < 150): the spawn is left as neat-python made it
+    assert reproduction._adjust_spawn_exact([100, 30, 20], 150, 2) == [100, 30, 20]
+
+
+def test_two_configs_in_one_process_keep_their_own_species_cap():
+    tight = _reproduction(NESettings(pop_size=48, max_species=10, max_species_size=5))
+    loose = _reproduction(NESettings(pop_size=48, max_species=4, max_species_size=20))  # made second
+    spawn = [30] + [2] * 9
+    assert tight._adjust_spawn_exact(spawn, 48, 2) == [5] * 8 + [4, 4]
+    assert loose._adjust_spawn_exact(spawn, 48, 2) == [20, 4] + [3] * 8
+    assert not hasattr(CappedReproduction, "max_species_size")  # nothing set on the class
 
 
 @pytest.mark.parametrize("kwargs,message", [

@@ -14,7 +14,9 @@ import pytest
 import kat
 from kat import provenance as prov
 from kat._numba_cache import source_hash
+from kat.cli import add_provenance_parser
 from kat.io import atomic_path, read_parquet_metadata, write_parquet
+from kat.verify import check_artifact
 
 RUN_CELLS = [{"method": "neat", "task": "3v2", "seed": 1}, {"method": "neat", "task": "3v2", "seed": 2}]
 
@@ -110,16 +112,17 @@ def test_no_sidecar_when_the_body_raises(workdir):
 def test_verify_detects_changed_input_changed_output_and_missing_files(workdir):
     paths = build_study()
     agg, runs = paths["aggregate"], paths["runs"]
-    assert prov.verify(agg) == [] and prov.verify(paths["table"]) == []
+    assert check_artifact(agg) == [] and check_artifact(paths["table"]) == []
     write_parquet(pd.DataFrame({"gen": [9]}), runs[0])  # an input changes
-    assert [(p.kind, p.path) for p in prov.verify(agg)] == [("input hash mismatch", runs[0])]
+    assert [(f.kind, f.path) for f in check_artifact(agg)] == [("stale_input", agg)]
+    assert runs[0] in check_artifact(agg)[0].detail
     with open(agg, "ab") as handle:  # the output changes
         handle.write(b"junk")
-    assert "output hash mismatch" in {p.kind for p in prov.verify(agg)}
+    assert "altered" in {f.kind for f in check_artifact(agg)}
     (workdir / runs[1]).unlink()
-    assert ("missing input", runs[1]) in {(p.kind, p.path) for p in prov.verify(agg)}
-    assert [p.kind for p in prov.verify("config.yaml")] == ["missing sidecar"]
-    assert [p.kind for p in prov.verify("nowhere.parquet")] == ["missing artifact"]
+    assert ("missing", runs[1]) in {(f.kind, f.path) for f in check_artifact(agg)}
+    assert [f.kind for f in check_artifact("config.yaml")] == ["no_sidecar"]
+    assert [f.kind for f in check_artifact("nowhere.parquet")] == ["missing"]
 
 
 def test_chain_follows_two_levels_to_every_run_and_seed(workdir):
@@ -147,7 +150,7 @@ def test_chain_resolves_recorded_paths_against_root(workdir, monkeypatch):
 
 def run_cli(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="kat")
-    prov.add_provenance_parser(parser.add_subparsers(dest="command", required=True))
+    add_provenance_parser(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(["provenance", *argv])
     return args.func(args)
 

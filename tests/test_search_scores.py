@@ -7,7 +7,6 @@ from kat.search import (
     VARIANTS,
     GenomeGenes,
     NoveltyArchive,
-    mean_hold_time,
     normalise,
     pairwise_genotypic_distances,
     selection_scores,
@@ -38,12 +37,6 @@ def test_variant_names():
 def test_unknown_variant_names_the_allowed_ones():
     with pytest.raises(ValueError, match="os, ns, ons, gns, ogn"):
         selection_scores("hybrid", OBJECTIVE)
-
-
-def test_mean_hold_time_is_eq_3_9():
-    np.testing.assert_allclose(mean_hold_time([[10, 20, 30], [5, 5, 8]]), [20.0, 6.0])
-    with pytest.raises(ValueError):
-        mean_hold_time([1.0, 2.0])
 
 
 def test_normalise_population_and_fixed_bounds():

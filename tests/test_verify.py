@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from kat import provenance as prov
 from kat import verify as kv
 from kat.aggregate import DATASETS, aggregate
 from kat.cli import main
@@ -50,7 +51,9 @@ def _ne_run(directory: Path, cell: dict, inputs: list[str]) -> None:
 
 
 def _td_run(directory: Path, cell: dict, inputs: list[str]) -> None:
-    write_parquet(pd.DataFrame({"episode": [15, 30], "performance": [4.0, 5.0]}), directory / "log.parquet")
+    # one row per block of 15 episodes, as kat.td.run writes (the aggregation sums "episodes")
+    write_parquet(pd.DataFrame({"block": [0, 1], "episodes": [15, 15], "performance": [4.0, 5.0]}),
+                  directory / "log.parquet")
     with atomic_path(directory / "weights.npy") as tmp, tmp.open("wb") as handle:
         np.save(handle, np.arange(6.0))
     _write_bytes(directory / "run.json", json.dumps({"episodes": 30}).encode())
@@ -264,8 +267,8 @@ def test_a_copied_or_renamed_results_directory_checks_the_same(study, tmp_path):
 
 def test_every_file_is_hashed_once(study, monkeypatch):
     calls: list[Path] = []
-    real = kv.sha256_file
-    monkeypatch.setattr(kv, "sha256_file", lambda p: calls.append(Path(p).resolve()) or real(p))
+    real = prov.sha256_file
+    monkeypatch.setattr(prov, "sha256_file", lambda p: calls.append(Path(p).resolve()) or real(p))
     assert kv.verify_results("results", study=study) == []
     assert len(calls) == len(set(calls)) == ARTIFACTS
 

@@ -24,11 +24,13 @@ TINY_ANALYSIS = {"analysis_table": 17, "analysis_figure": 13, "analysis_tables_i
                  "analysis_claims": 1}
 
 
-def snakemake(workdir: Path, *args: str, config: Path | None = None, timeout: int = 900):
+def snakemake(workdir: Path, *args: str, config: Path | None = None, timeout: int = 900,
+              env: dict | None = None):
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir)]
     if config is not None:
         cmd += ["--configfile", str(config)]
-    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=timeout, cwd=ROOT,
+                          env=env)
 
 
 def planned(proc) -> dict[str, int]:
@@ -97,6 +99,48 @@ def test_rebuilding_one_cell_touches_only_it_and_its_dependants(tiny_study):
     assert planned(table) == {"analysis_table": 1}
     nothing = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY)
     assert "Nothing to be done" in nothing.stdout + nothing.stderr
+
+
+def edited_package(tmp_path: Path, module: str) -> dict:
+    """The environment of a kat whose ``module`` (a path under src/kat) has one more comment line, as
+    a copy under ``tmp_path`` that PYTHONPATH puts before the installed one."""
+    src = tmp_path / "src"
+    shutil.copytree(ROOT / "src" / "kat", src / "kat", ignore=shutil.ignore_patterns("__pycache__"))
+    with (src / "kat" / module).open("a") as handle:
+        handle.write("\n# an edit that changes nothing but the code hash\n")
+    return {**os.environ, "PYTHONPATH": str(src)}
+
+
+def test_an_analysis_edit_reruns_only_analysis_jobs_and_a_simulator_edit_reruns_everything(tiny_study,
+                                                                                          tmp_path):
+    analysis = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY,
+                         env=edited_package(tmp_path / "analysis", "analysis/figures.py"))
+    assert analysis.returncode == 0, analysis.stderr[-2000:]
+    assert "Params have changed" in analysis.stdout + analysis.stderr
+    assert planned(analysis) == {"all": 1, "analysis_figure": TINY_ANALYSIS["analysis_figure"]}
+    tables = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY,
+                       env=edited_package(tmp_path / "tables", "analysis/stats.py"))
+    # the statistics feed the tables, their index and the claims, not the figures
+    assert planned(tables) == {"all": 1, **{r: n for r, n in TINY_ANALYSIS.items() if r != "analysis_figure"}}
+    simulator = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY,
+                          env=edited_package(tmp_path / "sim", "sim/physics.py"))
+    assert planned(simulator) == {"all": 1, "aggregate": 1, "baselines": 1, "ne_run": 24, "td_run": 12,
+                                  **TINY_ANALYSIS}
+
+
+def test_building_the_dag_imports_no_compiler_or_plotting_library(tmp_path):
+    watch = ("numba", "matplotlib", "seaborn")
+    code = ("import atexit, runpy, sys\n"
+            f"atexit.register(lambda: sys.__stdout__.write('LOADED=' + ','.join(m for m in {watch!r} "
+            "if m in sys.modules) + '\\n'))\n"
+            "sys.argv = ['snakemake', *sys.argv[1:]]\n"
+            "runpy.run_module('snakemake', run_name='__main__')\n")
+    proc = subprocess.run([sys.executable, "-c", code, "-s", str(ROOT / "Snakefile"), "-d", str(tmp_path),
+                           "-n", "--cores", "1", "all", "--configfile", str(TINY)],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "Job stats:" in proc.stdout + proc.stderr
+    assert "LOADED=\n" in proc.stdout, proc.stdout[-500:]
 
 
 def test_tiny_study_writes_every_table_figure_and_the_claims(tiny_study):
@@ -294,10 +338,10 @@ def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     checkpoint = killed / cell / "checkpoint.pkl"
+    # no short deadline: a cold numba compile before the first generation can take minutes
+    deadline = time.monotonic() + 900
     try:
-        for _ in range(1200):
-            if checkpoint.is_file() or proc.poll() is not None:
-                break
+        while not checkpoint.is_file() and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
         os.killpg(proc.pid, signal.SIGKILL)
     finally:

@@ -8,6 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 from kat.io import write_parquet
+from kat.layout import RESULTS
 from kat.study import Study, cell_paths
 from kat.verify import check_artifacts
 
@@ -26,17 +27,49 @@ def _with_cell(frame: pd.DataFrame, kind: str, cell: dict) -> pd.DataFrame:
     return frame
 
 
+def input_files(study: Study, results: str | Path) -> list[Path]:
+    """Every file the aggregation of ``study`` reads: :data:`READS` of each run, in cell order (the
+    workflow declares these as the aggregate rule's inputs, so provenance traces every one)."""
+    return [directory / name for kind, _, directory in cell_paths(study, results) for name in READS[kind]]
+
+
+def _cells(files: list[Path]) -> list[tuple[str, dict, Path]]:
+    """(kind, cell, directory) of each run directory among ``files`` (paths ``.../runs/<kind>/key~value/
+    .../<artifact>``), in first-seen order; every artifact of :data:`READS` must be among them."""
+    by_dir: dict[Path, set[str]] = {}
+    for file in files:
+        by_dir.setdefault(file.parent, set()).add(file.name)
+    cells = []
+    for directory, names in by_dir.items():
+        parts = directory.parts
+        at = len(parts) - 1 - parts[::-1].index("runs") if "runs" in parts else len(parts)
+        kind = parts[at + 1] if at + 1 < len(parts) else None
+        if kind not in READS or set(READS[kind]) - names:
+            raise ValueError(f"{directory}: not a run directory given with its {READS.get(kind, READS)}")
+        cell = dict(part.split("~", 1) for part in parts[at + 2:])
+        cells.append((kind, cell, directory))
+    return cells
+
+
 def aggregate(study: Study, results: str | Path, out_dir: str | Path, meta: dict | None = None, *,
               check: bool = True) -> dict:
-    """Read every run of ``study`` under ``results`` and write the four datasets; returns their paths.
+    """Read every run of ``study`` under ``results`` and write the four datasets (see
+    :func:`aggregate_files`)."""
+    return aggregate_files(input_files(study, results), out_dir, meta, check=check, results=results)
+
+
+def aggregate_files(files: list[str | Path], out_dir: str | Path, meta: dict | None = None, *,
+                    check: bool = True, results: str | Path = RESULTS) -> dict:
+    """Read the runs whose artifacts ``files`` lists (:func:`input_files`; the aggregate rule's inputs)
+    and write the four datasets; returns their paths.
 
     With ``check`` (the default), every artifact to be read is first checked against its sidecar, when it
     has one: if any is missing, altered or has an unreadable sidecar, :class:`kat.verify.IntegrityError`
     names all of them with their rebuild commands and nothing is written."""
-    cells = cell_paths(study, results)
+    files = [Path(f) for f in files]
+    cells = _cells(files)
     if check:
-        check_artifacts([d / name for kind, _, d in cells for name in READS[kind]], results,
-                        what="run artifacts read by the aggregation")
+        check_artifacts(files, results, what="run artifacts read by the aggregation")
     progress, final, td, runs = [], [], [], []
     for kind, cell, directory in cells:
         if kind == "ne":
@@ -71,7 +104,7 @@ def aggregate(study: Study, results: str | Path, out_dir: str | Path, meta: dict
                     **cell,
                     "seed": int(cell["seed"]),
                     "generations": None,
-                    "episodes": int(study.td_episodes(cell["transfer"])),
+                    "episodes": int(log["episodes"].sum()),
                     "final_mean_performance": float(log["performance"].iloc[-1]),
                     "final_max_performance": None,
                     "best_performance": None,

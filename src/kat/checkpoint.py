@@ -19,6 +19,9 @@ from typing import Any
 from kat.io import atomic_path
 
 FORMAT = 1
+# How often a run checkpoints unless told otherwise: NE runs every 5 generations, TD runs every 10
+# episode blocks (the workflow's ``checkpoints`` section, ``kat evolve`` and ``kat td run``).
+INTERVALS = {"ne_every": 5, "td_every": 10}
 
 
 def fingerprint(*parts: Any) -> str:
@@ -36,7 +39,7 @@ class Checkpoint:
     """Where a run keeps its checkpoint and how often: every ``every`` steps (0 = never)."""
 
     path: Path
-    every: int = 5
+    every: int
 
     def __post_init__(self) -> None:
         if self.every < 0:

@@ -30,15 +30,9 @@ def cmd_sim(args: argparse.Namespace) -> int:
     from kat.sim import Task, evaluate
     from kat.sim.batch import default_workers
 
-    try:
-        task = Task.parse(args.task)
-        policy = make_baseline(args.policy)
-    except ValueError as exc:
-        raise SystemExit(f"kat sim: {exc}") from None
-    if args.episodes < 1:
-        raise SystemExit("kat sim: --episodes must be at least 1")
-    if args.seed < 0:
-        raise SystemExit("kat sim: --seed must be non-negative")
+    # the argument types checked task, policy, episodes, seed and parameters before this runs
+    task = Task.parse(args.task)
+    policy = make_baseline(args.policy)
     params = _sim_params(args.params)
     workers = args.workers or default_workers()
     result = evaluate(task, policy, args.episodes, args.seed, params, workers=workers)
@@ -99,6 +93,73 @@ def add_cells_parser(sub) -> None:
     cells.set_defaults(func=cmd_cells)
 
 
+def add_provenance_parser(sub) -> None:
+    """Register ``kat provenance PATH [--root DIR] [--json]``."""
+    cmd = sub.add_parser("provenance", help="the runs behind an artifact; exit 1 if any hash differs")
+    cmd.add_argument("path", help="a figure, table, dataset or run artifact")
+    cmd.add_argument("--root", default=".",
+                     help="the workflow's working directory; recorded paths resolve against it (default: .)")
+    cmd.add_argument("--json", action="store_true", help="print the tree and summary as JSON")
+    cmd.set_defaults(func=cmd_provenance)
+
+
+def cmd_provenance(args: argparse.Namespace) -> int:
+    """Print the provenance tree of an artifact (kat.provenance.chain); 1 if any hash differs."""
+    import json
+    from dataclasses import asdict
+
+    from kat.provenance import chain, format_tree, problems_of, summary
+
+    tree = chain(args.path, args.root)
+    if args.json:
+        print(json.dumps({"tree": asdict(tree), "summary": summary(tree)}, indent=2, default=str))
+    else:
+        print(format_tree(tree))
+    return 1 if problems_of(tree) else 0
+
+
+def add_verify_parser(sub) -> None:
+    """Register ``kat verify RESULTS_DIR [--config CONFIG] [--json]``."""
+    cmd = sub.add_parser("verify", help="check every artifact against the sha256 in its sidecar; "
+                                        "exit 1 on problems")
+    cmd.add_argument("results", metavar="RESULTS_DIR", help="the workflow's results directory")
+    cmd.add_argument("--config", help="the study's config file: also report every missing run artifact, and "
+                                      "put --configfile into the rebuild commands")
+    cmd.add_argument("--json", action="store_true", help="print the findings and summary as JSON")
+    cmd.set_defaults(func=cmd_verify)
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    """Check every artifact of a results directory (kat.verify.scan_results); 1 on problems."""
+    import json
+    import os
+
+    from kat.verify import format_verification, scan_results
+
+    if not Path(args.results).is_dir():
+        raise SystemExit(f"kat verify: {args.results} is not a directory")
+    study = None
+    if args.config:
+        from kat.study import Study
+
+        try:
+            study = Study.from_config(yaml.safe_load(Path(args.config).read_text()) or {})
+        except (OSError, yaml.YAMLError, TypeError, ValueError) as exc:
+            raise SystemExit(f"kat verify: {args.config}: {exc}") from None
+    config = None
+    if args.config:  # as the rebuild commands, run in the workflow's working directory, reach it
+        config = os.path.abspath(args.config)
+        workdir = Path(args.results).resolve().parent
+        if Path(config).is_relative_to(workdir):
+            config = os.path.relpath(config, workdir)
+    report = scan_results(args.results, study=study, config=config)
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=2))
+    else:
+        print(format_verification(report))
+    return 1 if report.problems else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="kat", description="keepaway transfer: the study's command line")
     parser.add_argument("--version", action="version", version=f"kat {kat.__version__}")
@@ -120,8 +181,6 @@ def build_parser() -> argparse.ArgumentParser:
 
     from kat.analysis.cli import add_analyse_parser
     from kat.ne.cli import add_evolve_parser
-    from kat.provenance import add_provenance_parser
-    from kat.verify import add_verify_parser
 
     add_evolve_parser(sub)
     add_provenance_parser(sub)

@@ -1,4 +1,4 @@
-"""Provenance of workflow artifacts: a JSON sidecar beside every artifact, checks, and the chain back.
+"""Provenance of workflow artifacts: a JSON sidecar beside every artifact, and the chain back.
 
 Every artifact ``X`` gets ``X.prov.json``: the *stable record* (rule, cell coordinates, config slice,
 kat version and source hash, git commit and dirty flag, key package versions, sha256 of every input)
@@ -12,13 +12,12 @@ code that made it. The cost: rerunning after a commit (even one that touches onl
 bytes of the rerun artifacts, which is honest, since they now come from different code.
 
 Paths in records are as the workflow gave them, i.e. relative to the workflow's working directory (or
-absolute); :func:`verify` and :func:`chain` resolve them against ``root`` (default: the current
+absolute); :func:`chain` resolves them against ``root`` (default: the current
 directory). The git state is read in the same directory.
 """
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import json
 import os
@@ -27,7 +26,7 @@ import subprocess
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
@@ -64,6 +63,19 @@ def sha256_file(path: PathLike) -> str:
     return digest.hexdigest()
 
 
+class HashCache:
+    """sha256 of each file (:func:`sha256_file`), computed at most once per resolved path."""
+
+    def __init__(self) -> None:
+        self._seen: dict[Path, str] = {}
+
+    def __call__(self, path: PathLike) -> str:
+        key = Path(path).resolve()
+        if key not in self._seen:
+            self._seen[key] = sha256_file(path)
+        return self._seen[key]
+
+
 def git_state(directory: PathLike | None = None) -> tuple[str | None, bool | None]:
     """(HEAD commit, dirty) of the checkout containing ``directory``; (None, None) outside git."""
     def git(*args: str) -> str:
@@ -98,9 +110,11 @@ def config_digest(config: dict) -> str:
 
 
 def stable_record(rule: str, cell: dict, config: dict, inputs: list[PathLike], *,
-                  root: PathLike | None = None) -> dict:
+                  root: PathLike | None = None, code: str | None = None) -> dict:
     """The part of the provenance that does not change between reruns of the same checkout on the same
-    inputs; input paths are recorded as given and hashed relative to ``root`` (default: cwd)."""
+    inputs; input paths are recorded as given and hashed relative to ``root`` (default: cwd). ``code``:
+    the sha256 of the code the outputs depend on (a workflow rule's ``kat_source`` param, the kat
+    modules its script imports; default: every module of the package)."""
     base = Path(root) if root is not None else Path.cwd()
     commit, dirty = git_state(base)
     return _canonical({
@@ -109,7 +123,7 @@ def stable_record(rule: str, cell: dict, config: dict, inputs: list[PathLike], *
         "cell": cell,
         "config": config,
         "kat_version": kat.__version__,
-        "kat_source_sha256": source_hash(),
+        "kat_source_sha256": code or source_hash(),
         "git_commit": commit,
         "git_dirty": dirty,
         "packages": package_versions(),
@@ -149,40 +163,6 @@ def read_sidecar(artifact: PathLike) -> dict | None:
     return json.loads(path.read_text()) if path.is_file() else None
 
 
-@dataclass(frozen=True)
-class Problem:
-    """One failed check: ``kind`` is one of missing artifact, missing sidecar, output hash mismatch,
-    missing input, input hash mismatch."""
-
-    path: str
-    kind: str
-    detail: str = ""
-
-    def __str__(self) -> str:
-        return f"{self.kind}: {self.path}" + (f" ({self.detail})" if self.detail else "")
-
-
-def verify(path: PathLike, root: PathLike | None = None) -> list[Problem]:
-    """Check ``path`` against its sidecar and every recorded input (resolved against ``root``, default
-    cwd) against its current file; [] when everything matches."""
-    path, base = Path(path), Path(root) if root is not None else Path.cwd()
-    if not path.exists():
-        return [Problem(str(path), "missing artifact")]
-    prov = read_sidecar(path)
-    if prov is None:
-        return [Problem(str(path), "missing sidecar", str(sidecar_path(path)))]
-    problems = []
-    if sha256_file(path) != prov.get("output_sha256"):
-        problems.append(Problem(str(path), "output hash mismatch", "changed since its sidecar was written"))
-    for item in prov.get("inputs", []):
-        current = base / item["path"]
-        if not current.exists():
-            problems.append(Problem(item["path"], "missing input"))
-        elif sha256_file(current) != item["sha256"]:
-            problems.append(Problem(item["path"], "input hash mismatch", f"recorded {item['sha256'][:12]}"))
-    return problems
-
-
 @dataclass
 class Node:
     """One artifact in a provenance chain. ``flags`` holds ``missing`` / ``hash mismatch`` (its current
@@ -210,13 +190,7 @@ def chain(path: PathLike, root: PathLike | None = None) -> Node:
     """The provenance tree of ``path``: its sidecar, then each recorded input (resolved against ``root``,
     default cwd), expanded recursively when it has a sidecar itself."""
     base = Path(root) if root is not None else Path.cwd()
-    hashes: dict[Path, str] = {}
-
-    def current_hash(file: Path) -> str:
-        key = file.resolve()
-        if key not in hashes:
-            hashes[key] = sha256_file(file)
-        return hashes[key]
+    current_hash = HashCache()
 
     def build(shown: str, file: Path, expected: str | None, ancestors: frozenset[Path]) -> Node:
         node = Node(shown)
@@ -307,27 +281,9 @@ def format_tree(tree: Node) -> str:
     return "\n".join(lines)
 
 
-def add_provenance_parser(sub) -> None:
-    """Register ``kat provenance PATH [--root DIR] [--json]``."""
-    cmd = sub.add_parser("provenance", help="the runs behind an artifact; exit 1 if any hash differs")
-    cmd.add_argument("path", help="a figure, table, dataset or run artifact")
-    cmd.add_argument("--root", default=".",
-                     help="the workflow's working directory; recorded paths resolve against it (default: .)")
-    cmd.add_argument("--json", action="store_true", help="print the tree and summary as JSON")
-    cmd.set_defaults(func=cmd_provenance)
-
-
-def cmd_provenance(args: argparse.Namespace) -> int:
-    tree = chain(args.path, args.root)
-    if args.json:
-        print(json.dumps({"tree": asdict(tree), "summary": summary(tree)}, indent=2, default=str))
-    else:
-        print(format_tree(tree))
-    return 1 if problems_of(tree) else 0
-
-
 def record_outputs(outputs: list[PathLike], rule: str, cell: dict, config: dict, inputs: list[PathLike],
-                   start: float, end: float, *, root: PathLike | None = None) -> list[Path]:
+                   start: float, end: float, *, root: PathLike | None = None,
+                   code: str | None = None) -> list[Path]:
     """Sidecars for every output of a finished job (one stable record shared by all of them)."""
-    stable = stable_record(rule, cell, config, list(inputs), root=root)
+    stable = stable_record(rule, cell, config, list(inputs), root=root, code=code)
     return [write_sidecar(out, stable, start, end) for out in outputs]

@@ -33,14 +33,3 @@ def load_sections(path: str | None, names: tuple[str | None, ...], command: str)
     if not isinstance(data, dict):
         raise SystemExit(f"{command}: {path} must hold a mapping")
     return [dict(data if name is None else (data.get(name) or {})) for name in names]
-
-
-def parse_overrides(items: list[str], command: str) -> dict:
-    """``--set KEY=VALUE`` arguments as a mapping (values read as YAML scalars)."""
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise SystemExit(f"{command}: --set needs KEY=VALUE, got {item!r}")
-        out[key.strip()] = yaml.safe_load(value)
-    return out

@@ -9,25 +9,19 @@ started from the source run of the same method/variant/seed) and ``nt`` (target 
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from kat.checkpoint import INTERVALS
+from kat.layout import NE_ARTIFACTS, NE_PATTERN, RESULTS, TD_ARTIFACTS, TD_PATTERN  # noqa: F401
 from kat.ne.settings import METHODS, VARIANTS, NESettings
 from kat.sim.params import SimParams
 from kat.sim.task import Task
 from kat.td.config import ALGORITHMS, TDConfig
 
 TRANSFERS = ("source", "bt", "nt")
-NE_ARTIFACTS = (
-    "generations.parquet",
-    "population.parquet",
-    "population.pkl",
-    "champion.json",
-    "timings.parquet",
-)
-TD_ARTIFACTS = ("log.parquet", "weights.npy", "run.json")
-NE_PATTERN = "runs/ne/method~{method}/variant~{variant}/task~{task}/transfer~{transfer}/seed~{seed}"
-TD_PATTERN = "runs/td/algorithm~{algorithm}/task~{task}/transfer~{transfer}/seed~{seed}"
 
 
 def seed_label(seed: int) -> str:
@@ -49,6 +43,9 @@ class Study:
     td_source_episodes: int
     td_target_episodes: int
     sim: SimParams
+    # checkpoint intervals of the runs (generations, episode blocks; 0: never), kat.checkpoint.INTERVALS
+    ne_checkpoint_every: int
+    td_checkpoint_every: int
 
     @classmethod
     def from_config(cls, config: dict) -> Study:
@@ -87,6 +84,7 @@ class Study:
         td_target = int(td.pop("target_episodes", 15000))
         if td_source < 1 or td_target < 1:
             raise ValueError("td.source_episodes and td.target_episodes must be at least 1")
+        every = INTERVALS | (config.get("checkpoints") or {})
         return cls(
             source.name,
             targets,
@@ -99,6 +97,8 @@ class Study:
             td_source,
             td_target,
             SimParams.from_dict(config.get("sim")),
+            int(every["ne_every"]),
+            int(every["td_every"]),
         )
 
     # ---- cells ----
@@ -121,12 +121,28 @@ class Study:
         return [{"algorithm": a, "task": task, "transfer": transfer, "seed": seed}
                 for a in self.algorithms for s in self.seeds for task, transfer, seed in self._runs(s)]
 
-    def check_ne_cell(self, method: str, variant: str, task: str, transfer: str) -> None:
-        """Refuse wildcard combinations that are not cells of this study (clear error for -f PATH)."""
+    def check_cell(self, task: str, transfer: str) -> None:
+        """Refuse a (task, transfer) that is not a cell of this study (a clear error for -f PATH)."""
         if transfer == "source" and task != self.source_task:
             raise ValueError(f"a source run is in {self.source_task}, not {task}")
         if transfer in ("bt", "nt") and task not in self.target_tasks:
             raise ValueError(f"{task} is not a target task of this study ({list(self.target_tasks)})")
+
+    def ne_spec(self, cell: Mapping) -> dict:
+        """The spec of an NE cell, as plain data (:meth:`kat.ne.run.RunSpec.to_dict`)."""
+        self.check_cell(cell["task"], cell["transfer"])
+        return {"method": cell["method"], "variant": cell["variant"], "task": Task.parse(cell["task"]).name,
+                "seed": int(cell["seed"]), "generations": self.ne_generations(cell["transfer"]),
+                "ne": self.ne.to_dict(), "sim": self.sim.to_dict()}
+
+    def td_spec(self, cell: Mapping) -> dict:
+        """The spec of a TD cell, as plain data: task, seed, episodes, TD parameters (with the cell's
+        algorithm) and simulator parameters."""
+        self.check_cell(cell["task"], cell["transfer"])
+        return {"task": Task.parse(cell["task"]).name, "seed": int(cell["seed"]),
+                "episodes": self.td_episodes(cell["transfer"]),
+                "td": dataclasses.asdict(self.td.replace(algorithm=cell["algorithm"])),
+                "sim": self.sim.to_dict()}
 
     def ne_generations(self, transfer: str) -> int:
         return self.ne.source_generations if transfer == "source" else self.ne.target_generations
@@ -143,7 +159,7 @@ def td_dir(results: str | Path, cell: dict) -> Path:
     return Path(results) / TD_PATTERN.format(**cell)
 
 
-def cell_paths(study: Study, results: str | Path = "results") -> list[tuple[str, dict, Path]]:
+def cell_paths(study: Study, results: str | Path = RESULTS) -> list[tuple[str, dict, Path]]:
     """(kind, cell, directory) of every run of the study."""
     rows = [("ne", c, ne_dir(results, c)) for c in study.ne_cells()]
     rows += [("td", c, td_dir(results, c)) for c in study.td_cells()]
@@ -155,29 +171,14 @@ def run_ne_cell(
     provenance: dict | None = None, checkpoint_every: int = 0,
 ) -> dict[str, Path]:
     """Run one NE cell and write its artifacts; ``source_dir`` holds the source run of a ``bt`` cell.
-    With ``checkpoint_every`` > 0 the run checkpoints to ``out_dir/checkpoint.pkl`` every that many
-    generations, resumes from it after an interruption, and removes it once the artifacts exist."""
-    from kat.checkpoint import Checkpoint
-    from kat.ne.run import CHECKPOINT_FILE, RunSpec, evolve, load_population, write_run
+    With ``checkpoint_every`` > 0 the run checkpoints (:func:`kat.ne.run.run_ne`)."""
+    from kat.ne.run import RunSpec, run_ne, source_population
 
-    study.check_ne_cell(cell["method"], cell["variant"], cell["task"], cell["transfer"])
-    if (cell["transfer"] == "bt") != (source_dir is not None):
-        raise ValueError("a bt cell needs its source run, and only a bt cell takes one")
-    initial = load_population(Path(source_dir) / "population.pkl") if source_dir else None
-    spec = RunSpec(
-        cell["method"],
-        cell["variant"],
-        cell["task"],
-        int(cell["seed"]),
-        study.ne_generations(cell["transfer"]),
-        study.ne,
-        study.sim,
-    )
-    checkpoint = Checkpoint(Path(out_dir) / CHECKPOINT_FILE, checkpoint_every) if checkpoint_every else None
-    paths = write_run(evolve(spec, initial, progress=progress, checkpoint=checkpoint), out_dir, provenance)
-    if checkpoint is not None:
-        checkpoint.clear()
-    return paths
+    spec = RunSpec.from_dict(study.ne_spec(cell))
+    initial = source_population(cell["transfer"], source_dir)
+    run_ne(spec, out_dir, initial, progress=progress, provenance=provenance,
+           checkpoint_every=checkpoint_every)
+    return {name: Path(out_dir) / name for name in NE_ARTIFACTS}
 
 
 def run_td_cell(
@@ -185,13 +186,7 @@ def run_td_cell(
     provenance: dict | None = None, checkpoint_every: int = 0,
 ) -> None:
     """Run one TD cell (4500/15000 episodes at thesis scale) and write its artifacts."""
-    from kat.td.run import TDRunSpec, Transfer, load_run, run_td
+    from kat.td.run import TDRunSpec, run_td
 
-    if (cell["transfer"] == "bt") != (source_dir is not None):
-        raise ValueError("a bt cell needs its source run, and only a bt cell takes one")
-    transfer = Transfer(load_run(source_dir)) if source_dir else None
-    config = study.td.replace(algorithm=cell["algorithm"])
-    spec = TDRunSpec(
-        cell["task"], int(cell["seed"]), config, study.td_episodes(cell["transfer"]), study.sim, transfer
-    )
+    spec = TDRunSpec.from_dict(study.td_spec(cell), cell["transfer"], source_dir)
     run_td(spec, out_dir, progress=progress, provenance=provenance, checkpoint_every=checkpoint_every)

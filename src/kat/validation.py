@@ -24,9 +24,9 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from kat.checkpoint import INTERVALS
 from kat.ne.settings import METHODS, NEAT_INPUTS, VARIANTS, NESettings
-from kat.policies.activations import NAMES as ACTIVATIONS
-from kat.policies.baselines import BASELINES
+from kat.policies.kinds import ACTIVATIONS, BASELINE_NAMES
 from kat.sim.params import BEV_VALUES, NOISE_SHAPES, SimParams
 from kat.sim.task import Task
 from kat.td.config import ALGORITHMS, SOURCE_EPISODES, TARGET_EPISODES, TERMINAL_REWARDS, TDConfig
@@ -34,7 +34,7 @@ from kat.td.config import ALGORITHMS, SOURCE_EPISODES, TARGET_EPISODES, TERMINAL
 TASK_PATTERN = re.compile(r"^[0-9]+v[0-9]+$")
 MAX_PLAYERS = 16  # as kat.sim.task.Task
 NOVELTY_VARIANTS = tuple(v for v in VARIANTS if v != "os")  # the searches that use k-nearest neighbours
-CHECKPOINT_DEFAULTS = {"ne_every": 5, "td_every": 10}
+CHECKPOINT_DEFAULTS = INTERVALS
 
 
 class ConfigError(ValueError):
@@ -345,7 +345,7 @@ STUDY_RULES: dict[str, Rule | ListRule | str] = {
 }
 
 BASELINE_RULES: dict[str, Rule | ListRule] = {
-    "policies": ListRule(choice(BASELINES)),
+    "policies": ListRule(choice(BASELINE_NAMES)),
     "episodes": COUNT,
     "seed": integer(0),
 }
@@ -569,8 +569,3 @@ def validate_config(config: Any, *, complete: bool = True) -> None:
     problems = check_config(config, complete=complete)
     if problems:
         raise ConfigError(problems)
-
-
-def checkpoint_settings(config: Mapping) -> dict[str, int]:
-    """The ``checkpoints`` section with its defaults filled in (ne_every 5, td_every 10)."""
-    return CHECKPOINT_DEFAULTS | dict(config.get("checkpoints") or {})

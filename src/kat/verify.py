@@ -21,7 +21,6 @@ aggregation runs on the files it reads, raising :class:`IntegrityError` that lis
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import re
@@ -32,7 +31,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from kat.provenance import SIDECAR_SUFFIX, sha256_file, sidecar_path
+from kat.layout import CHECKPOINT_FILE, NE_ARTIFACTS, RESULTS, TD_ARTIFACTS
+from kat.provenance import SIDECAR_SUFFIX, HashCache, sidecar_path
 
 if TYPE_CHECKING:
     from kat.study import Study
@@ -41,7 +41,6 @@ PathLike = str | os.PathLike
 
 KINDS = ("missing", "altered", "bad_sidecar", "no_sidecar", "stale_input", "unfinished_run", "leftover_tmp")
 HARMLESS = frozenset({"leftover_tmp", "unfinished_run"})
-CHECKPOINT_NAME = "checkpoint.pkl"  # kat.ne.run / kat.td.run: present only while a run is unfinished
 DESCRIPTIONS = {
     "missing": "expected but not on disk",
     "altered": "bytes differ from the sha256 in the sidecar (truncated, overwritten or edited)",
@@ -51,8 +50,6 @@ DESCRIPTIONS = {
     "unfinished_run": "the checkpoint of an interrupted run (harmless: rerunning the workflow resumes it)",
     "leftover_tmp": "temporary file of an interrupted atomic write (harmless; safe to delete)",
 }
-# The workflow writes every artifact under this directory (RESULTS in workflow/rules/common.smk).
-WORKFLOW_RESULTS = "results"
 # Written by the workflow without a sidecar (paths relative to the results directory).
 UNTRACKED_DIRS = ("logs", "benchmarks")
 UNTRACKED_FILES = ("tables/index.md", "report.html")
@@ -163,7 +160,7 @@ def _options(config: str | None, incomplete: bool) -> str:
 def rebuild_command(relative: PathLike, *, config: str | None = None, incomplete: bool = False) -> str:
     """``snakemake --cores 1 -f results/<relative>``: Snakemake reruns the job that writes the file (all
     of that job's outputs) from the inputs it already has."""
-    target = f"{WORKFLOW_RESULTS}/{Path(relative).as_posix()}"
+    target = f"{RESULTS}/{Path(relative).as_posix()}"
     return f"snakemake --cores 1{_options(config, incomplete)} -f {_quote(target)}"
 
 
@@ -221,19 +218,6 @@ def _read_record(artifact: Path) -> tuple[dict | None, str]:
     return record, ""
 
 
-class _Hashes:
-    """sha256 of each file, computed once."""
-
-    def __init__(self) -> None:
-        self._seen: dict[Path, str] = {}
-
-    def __call__(self, path: Path) -> str:
-        key = path.resolve()
-        if key not in self._seen:
-            self._seen[key] = sha256_file(path)
-        return self._seen[key]
-
-
 def _short(digest: str) -> str:
     return digest[:12]
 
@@ -245,7 +229,7 @@ def _altered_detail(path: Path, actual: str, recorded: str) -> str:
     return f"{text}; {hint}" if hint else text
 
 
-def _check_one(artifact: Path, shown: str, command: str, hashes: _Hashes, *,
+def _check_one(artifact: Path, shown: str, command: str, hashes: HashCache, *,
                require_sidecar: bool) -> tuple[Finding | None, dict | None]:
     """The artifact-vs-sidecar check: (finding or None, the parsed record when there is one)."""
     side = sidecar_path(artifact)
@@ -278,7 +262,7 @@ def check_artifacts(paths: Iterable[PathLike], results: PathLike, *, what: str =
     an unreadable sidecar or a changed file is an error. Raise :class:`IntegrityError` naming every bad
     file with its rebuild command; return quietly when all are fine. Files without a sidecar pass (the
     workflow always writes one; runs written by the library directly may not have it)."""
-    results, hashes, bad = Path(results), _Hashes(), []
+    results, hashes, bad = Path(results), HashCache(), []
     for path in map(Path, paths):
         command = rebuild_command(_relative(path, results))
         finding, _ = _check_one(path, str(path), command, hashes, require_sidecar=False)
@@ -286,6 +270,26 @@ def check_artifacts(paths: Iterable[PathLike], results: PathLike, *, what: str =
             bad.append(finding)
     if bad:
         raise IntegrityError(bad, what)
+
+
+def check_artifact(path: PathLike, root: PathLike | None = None) -> list[Finding]:
+    """One artifact against its sidecar, and every input the sidecar records (resolved against ``root``,
+    default cwd) against its current bytes; [] when all match. An artifact without a sidecar is
+    ``no_sidecar`` here (this checks one file the caller expects to have one)."""
+    path, base, hashes = Path(path), Path(root) if root is not None else Path.cwd(), HashCache()
+    command = rebuild_command(_relative(path, base / RESULTS))
+    finding, record = _check_one(path, str(path), command, hashes, require_sidecar=True)
+    findings = [finding] if finding is not None else []
+    for item in (record or {}).get("inputs", []):
+        source = base / item["path"]
+        if not source.exists():
+            findings.append(Finding("missing", item["path"], f"recorded as an input of {path}",
+                                    rebuild_command(_relative(source, base / RESULTS))))
+        elif hashes(source) != item["sha256"]:
+            findings.append(Finding("stale_input", str(path), f"input {item['path']} changed (recorded "
+                                    f"{_short(item['sha256'])}, now {_short(hashes(source))})",
+                                    downstream_command()))
+    return findings
 
 
 def _incomplete_outputs(workdir: Path) -> list[str]:
@@ -329,7 +333,7 @@ def scan_results(results_dir: PathLike, *, study: Study | None = None,
                           config=config)
     flags = {"config": config, "incomplete": bool(incomplete)}
     marked = {os.path.normpath(p) for p in incomplete}
-    hashes = _Hashes()
+    hashes = HashCache()
     findings: dict[tuple[str, str], Finding] = {}
 
     def shown(path: Path) -> str:
@@ -341,7 +345,7 @@ def scan_results(results_dir: PathLike, *, study: Study | None = None,
     def add(finding: Finding | None, path: Path | None = None) -> None:
         if finding is None:
             return
-        as_recorded = path is not None and f"{WORKFLOW_RESULTS}/{_relative(path, results).as_posix()}"
+        as_recorded = path is not None and f"{RESULTS}/{_relative(path, results).as_posix()}"
         if as_recorded and os.path.normpath(as_recorded) in marked:
             finding = Finding(finding.kind, finding.path,
                               finding.detail + "; Snakemake marks its job incomplete", finding.command)
@@ -360,7 +364,7 @@ def scan_results(results_dir: PathLike, *, study: Study | None = None,
             if report.locked:
                 detail += " (a Snakemake run holds locks here: it may still be writing it)"
             add(Finding("leftover_tmp", shown(path), detail, f"rm {_quote(shown(path))}"))
-        elif path.name == CHECKPOINT_NAME:
+        elif path.name == CHECKPOINT_FILE:
             detail = "an interrupted run's saved state; its artifacts are written when it finishes"
             add(Finding("unfinished_run", shown(path), detail, downstream_command(**flags)))
         elif path.name.endswith(SIDECAR_SUFFIX):
@@ -404,7 +408,7 @@ def scan_results(results_dir: PathLike, *, study: Study | None = None,
 
     # expected by the study but absent (and not already known through a sidecar or a consumer)
     if study is not None:
-        from kat.study import NE_ARTIFACTS, TD_ARTIFACTS, cell_paths
+        from kat.study import cell_paths
 
         for kind, cell, directory in cell_paths(study, results):
             for name in NE_ARTIFACTS if kind == "ne" else TD_ARTIFACTS:
@@ -428,7 +432,7 @@ def _resolve(recorded: str, results: Path, workdir: Path) -> Path:
     path = Path(recorded)
     if path.is_absolute():
         return path
-    if path.parts and path.parts[0] == WORKFLOW_RESULTS:
+    if path.parts and path.parts[0] == RESULTS:
         return results.joinpath(*path.parts[1:])
     return workdir / path
 
@@ -472,41 +476,3 @@ def format_verification(report: Verification) -> str:
     tail = f" ({', '.join(parts)})" if parts else ""
     lines.append(f"{report.checked} artifacts checked, {len(report.problems)} problems{tail}")
     return "\n".join(lines)
-
-
-def add_verify_parser(sub) -> None:
-    """Register ``kat verify RESULTS_DIR [--config CONFIG] [--json]``."""
-    cmd = sub.add_parser("verify", help="check every artifact against the sha256 in its sidecar; "
-                                        "exit 1 on problems")
-    cmd.add_argument("results", metavar="RESULTS_DIR", help="the workflow's results directory")
-    cmd.add_argument("--config", help="the study's config file: also report every missing run artifact, and "
-                                      "put --configfile into the rebuild commands")
-    cmd.add_argument("--json", action="store_true", help="print the findings and summary as JSON")
-    cmd.set_defaults(func=cmd_verify)
-
-
-def cmd_verify(args: argparse.Namespace) -> int:
-    if not Path(args.results).is_dir():
-        raise SystemExit(f"kat verify: {args.results} is not a directory")
-    study = None
-    if args.config:
-        import yaml
-
-        from kat.study import Study
-
-        try:
-            study = Study.from_config(yaml.safe_load(Path(args.config).read_text()) or {})
-        except (OSError, yaml.YAMLError, TypeError, ValueError) as exc:
-            raise SystemExit(f"kat verify: {args.config}: {exc}") from None
-    config = None
-    if args.config:  # as the rebuild commands, run in the workflow's working directory, reach it
-        config = os.path.abspath(args.config)
-        workdir = Path(args.results).resolve().parent
-        if Path(config).is_relative_to(workdir):
-            config = os.path.relpath(config, workdir)
-    report = scan_results(args.results, study=study, config=config)
-    if args.json:
-        print(json.dumps(report.to_dict(), indent=2))
-    else:
-        print(format_verification(report))
-    return 1 if report.problems else 0

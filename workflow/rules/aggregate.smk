@@ -1,12 +1,12 @@
 # Every run's artifacts gathered into the datasets the analysis reads.
 
-from kat.aggregate import DATASETS
+from kat.aggregate import DATASETS, input_files
 
 
 rule aggregate:
     input:
-        ne=ne_cell_outputs(),
-        td=td_cell_outputs(),
+        # every artifact the aggregation reads, so that provenance traces each dataset to all of them
+        [str(path) for path in input_files(STUDY, RESULTS)],
     output:
         **{d.replace(".", "_"): f"{RESULTS}/aggregate/{d}" for d in DATASETS},
     log:
@@ -15,7 +15,7 @@ rule aggregate:
         f"{RESULTS}/benchmarks/aggregate.tsv"
     params:
         results=RESULTS,
-        kat_source=KAT_SOURCE,
+        kat_source=script_code("aggregate.py"),
     threads: 1
     resources:
         mem_mb=4000,

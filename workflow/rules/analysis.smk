@@ -4,20 +4,23 @@
 
 from kat.analysis.catalogue import describe_table, table_files, table_ids
 from kat.analysis.table import table_stem
-from kat.analysis.figures import FIGURES, expected_figure_files
+from kat.analysis.figure_catalogue import FIGURES, expected_figure_files
 from kat.provenance import config_digest, git_state
 
 TABLE_IDS = table_ids(STUDY.target_tasks)
 FIGURE_STEMS = sorted({Path(f).stem for f in expected_figure_files(
     list(STUDY.target_tasks), list(STUDY.variants), list(STUDY.methods), list(STUDY.algorithms))})
 _COMMIT, _DIRTY = git_state(workflow.basedir)
-# What the report shows as each result's provenance (a change reruns only the cheap analysis jobs).
-ANALYSIS_PROVENANCE = {
-    "commit": _COMMIT or "no git",
-    "dirty": bool(_DIRTY),
-    "config_digest": config_digest({k: config.get(k) for k in ("study", "ne", "td", "sim")}),
-    "kat_source": KAT_SOURCE,
-}
+
+
+def analysis_provenance(script):
+    """What the report shows as a result's provenance (a change reruns only the cheap analysis jobs)."""
+    return {
+        "commit": _COMMIT or "no git",
+        "dirty": bool(_DIRTY),
+        "config_digest": config_digest({k: config.get(k) for k in ("study", "ne", "td", "sim")}),
+        "kat_source": script_code(script),
+    }
 
 
 def table_id_of(wildcards):
@@ -51,7 +54,7 @@ rule analysis_table:
     params:
         table_id=table_id_of,
         description=lambda wildcards: describe_table(table_id_of(wildcards)),
-        provenance=ANALYSIS_PROVENANCE,
+        provenance=analysis_provenance("analysis_table.py"),
     threads: 1
     resources:
         mem_mb=4000,
@@ -75,7 +78,7 @@ rule analysis_figure:
     params:
         figure_id=figure_id_of,
         caption=lambda wildcards: FIGURES[figure_id_of(wildcards)].caption,
-        provenance=ANALYSIS_PROVENANCE,
+        provenance=analysis_provenance("analysis_figure.py"),
     threads: 1
     resources:
         mem_mb=4000,
@@ -92,6 +95,7 @@ rule analysis_tables_index:
         f"{RESULTS}/tables/index.md",
     params:
         table_ids=TABLE_IDS,
+        kat_source=code_hash(["kat.analysis.catalogue"]),
     localrule: True
     run:
         from kat.analysis.catalogue import write_index
@@ -110,7 +114,7 @@ rule analysis_claims:
     benchmark:
         f"{RESULTS}/benchmarks/analysis/claims.tsv"
     params:
-        provenance=ANALYSIS_PROVENANCE,
+        provenance=analysis_provenance("analysis_claims.py"),
         seeds=len(STUDY.seeds),
     threads: 1
     resources:

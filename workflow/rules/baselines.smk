@@ -2,22 +2,22 @@
 
 
 def baseline_outputs():
-    return expand("results/baselines/task~{task}.parquet", task=task_names())
+    return expand(f"{RESULTS}/baselines/task~{{task}}.parquet", task=task_names())
 
 
 rule baselines:
     output:
-        "results/baselines/task~{task}.parquet",
+        f"{RESULTS}/baselines/task~{{task}}.parquet",
     log:
-        "results/logs/baselines/task~{task}.log",
+        f"{RESULTS}/logs/baselines/task~{{task}}.log",
     benchmark:
-        "results/benchmarks/baselines/task~{task}.tsv"
+        f"{RESULTS}/benchmarks/baselines/task~{{task}}.tsv"
     params:
         sim=sim_params(),
         policies=config["baselines"]["policies"],
         episodes=config["baselines"]["episodes"],
         seed=config["baselines"]["seed"],
-        kat_source=KAT_SOURCE,
+        kat_source=script_code("baselines.py"),
     threads: 1
     resources:
         mem_mb=1000,

@@ -1,22 +1,33 @@
 # Shared helpers for the rule files: the validated study, cell patterns, code hashes.
 
-from kat._numba_cache import source_hash
-from kat.sim import SimParams, Task
-from kat.study import NE_ARTIFACTS, NE_PATTERN, TD_ARTIFACTS, TD_PATTERN, Study
+from pathlib import Path
 
-RESULTS = "results"
+from kat.code_hash import code_hash
+from kat.layout import NE_ARTIFACTS, NE_PATTERN, RESULTS, TD_ARTIFACTS, TD_PATTERN
+from kat.ne.settings import METHODS, VARIANTS
+from kat.sim.params import SimParams
+from kat.sim.task import Task
+from kat.study import TRANSFERS, Study
+from kat.td.config import ALGORITHMS
+
 STUDY = Study.from_config(config)  # every config error is raised here, before any job starts
 
-# Passed as a param so that editing the package reruns the rules that use it (Snakemake sees only a
-# rule's own code, not the package it imports).
-KAT_SOURCE = source_hash()[:16]
+SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
+
+
+def script_code(script):
+    """sha256 of the kat modules workflow/scripts/<script> imports, transitively (kat.code_hash). Passed
+    as a param (Snakemake sees only a rule's own code, not the package it imports), so that an edit
+    reruns exactly the rules whose outputs depend on the edited module."""
+    return code_hash([SCRIPTS / script])
+
 
 wildcard_constraints:
-    method="|".join(["neat", "hyperneat"]),
-    variant="os|ns|ons|gns|ogn",
-    algorithm="sarsa|q",
+    method="|".join(METHODS),
+    variant="|".join(VARIANTS),
+    algorithm="|".join(ALGORITHMS),
     task=r"\d+v\d+",
-    transfer="source|bt|nt",
+    transfer="|".join(TRANSFERS),
     seed=r"\d\d+",
 
 
@@ -36,11 +47,3 @@ def ne_run(artifact):
 
 def td_run(artifact):
     return f"{RESULTS}/{TD_PATTERN}/{artifact}"
-
-
-def ne_cell_outputs():
-    return [f"{RESULTS}/{NE_PATTERN.format(**c)}/generations.parquet" for c in STUDY.ne_cells()]
-
-
-def td_cell_outputs():
-    return [f"{RESULTS}/{TD_PATTERN.format(**c)}/log.parquet" for c in STUDY.td_cells()]

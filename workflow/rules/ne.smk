@@ -19,9 +19,9 @@ rule ne_run:
     benchmark:
         f"{RESULTS}/benchmarks/{NE_PATTERN}.tsv"
     params:
-        study=lambda wildcards: {"ne": STUDY.ne.to_dict(), "sim": STUDY.sim.to_dict(),
-                                 "generations": STUDY.ne_generations(wildcards.transfer)},
-        kat_source=KAT_SOURCE,
+        spec=lambda wildcards: STUDY.ne_spec(wildcards),
+        checkpoint_every=STUDY.ne_checkpoint_every,
+        kat_source=script_code("ne_run.py"),
     threads: 1
     resources:
         mem_mb=2000,

@@ -19,9 +19,9 @@ rule td_run:
     benchmark:
         f"{RESULTS}/benchmarks/{TD_PATTERN}.tsv"
     params:
-        study=lambda wildcards: {"td": STUDY.td.to_dict(), "sim": STUDY.sim.to_dict(),
-                                 "episodes": STUDY.td_episodes(wildcards.transfer)},
-        kat_source=KAT_SOURCE,
+        spec=lambda wildcards: STUDY.td_spec(wildcards),
+        checkpoint_every=STUDY.td_checkpoint_every,
+        kat_source=script_code("td_run.py"),
     threads: 1
     resources:
         mem_mb=1000,

@@ -1,18 +1,18 @@
-"""Snakemake adapter: gather every run into results/aggregate (logic in kat.aggregate), with provenance
-whose inputs are every contributing run's artifacts."""
+"""Snakemake adapter: gather every run into results/aggregate (logic in kat.aggregate), reading exactly
+the declared inputs (every artifact it reads), which its provenance records."""
 
 import time
 from pathlib import Path
 
-from kat.aggregate import aggregate
+from kat.aggregate import aggregate_files
 from kat.provenance import record_outputs, stable_record
-from kat.study import Study
 
 sm = snakemake  # noqa: F821
 start = time.time()
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 inputs = list(sm.input)
-meta = stable_record(sm.rule, {}, study_config, inputs)
-paths = aggregate(Study.from_config(sm.config), sm.params.results, Path(sm.output.runs_parquet).parent, meta)
-record_outputs(list(sm.output), sm.rule, {}, study_config, inputs, start, time.time())
+meta = stable_record(sm.rule, {}, study_config, inputs, code=sm.params.kat_source)
+paths = aggregate_files(inputs, Path(sm.output.runs_parquet).parent, meta, results=sm.params.results)
+record_outputs(list(sm.output), sm.rule, {}, study_config, inputs, start, time.time(),
+               code=sm.params.kat_source)
 Path(sm.log[0]).write_text("".join(f"{p}\n" for p in paths.values()))

@@ -16,5 +16,6 @@ context = (f"Computed from `{Path(sm.input.runs_parquet).parent}` ({sm.params.se
            f"{prov['config_digest']}.")
 written = write_claims(data, sm.output.md, sm.output.csv, context)
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
-record_outputs(list(sm.output), sm.rule, {}, study_config, list(sm.input), start, time.time())
+record_outputs(list(sm.output), sm.rule, {}, study_config, list(sm.input), start, time.time(),
+               code=sm.params.provenance["kat_source"])
 Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))

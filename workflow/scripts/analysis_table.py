@@ -13,5 +13,5 @@ data = StudyData.load(Path(sm.input.runs_parquet).parent)
 written = write_table_files(data, sm.params.table_id, Path(sm.output.csv).parent)
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 record_outputs(list(sm.output), sm.rule, {"table": sm.params.table_id}, study_config, list(sm.input), start,
-               time.time())
+               time.time(), code=sm.params.provenance["kat_source"])
 Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))

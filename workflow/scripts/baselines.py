@@ -11,7 +11,7 @@ cell = {"task": sm.wildcards.task}
 config = {"policies": list(sm.params.policies), "episodes": sm.params.episodes, "seed": sm.params.seed,
           "sim": dict(sm.params.sim)}
 start = time.time()
-stable = stable_record(sm.rule, cell, config, [])
+stable = stable_record(sm.rule, cell, config, [], code=sm.params.kat_source)
 run_baselines(task=sm.wildcards.task, policies=sm.params.policies, episodes=sm.params.episodes,
               seed=sm.params.seed, sim=sm.params.sim, out=sm.output[0], log=sm.log[0], threads=sm.threads)
 write_sidecar(sm.output[0], stable, start, time.time())

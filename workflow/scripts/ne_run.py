@@ -1,24 +1,26 @@
-"""Snakemake adapter: one NE cell (logic in kat.study.run_ne_cell), then its provenance sidecars."""
+"""Snakemake adapter: one NE cell (logic in kat.ne.run.run_ne), then its provenance sidecars."""
 
 import sys
 import time
 from pathlib import Path
 
+from kat.ne.run import RunSpec, run_ne, source_population
 from kat.provenance import stable_record, write_sidecar
-from kat.study import Study, run_ne_cell
 
 sm = snakemake  # noqa: F821
+spec = sm.params.spec  # the cell's spec, from the validated study (kat.study.Study.ne_spec)
 cell = {k: sm.wildcards[k] for k in ("method", "variant", "task", "transfer", "seed")}
 source = Path(sm.input.source).parent if sm.input.source else None
 start = time.time()
-# an interrupted run resumes from its checkpoint (not an output: Snakemake leaves it in place)
-every = int((sm.config.get("checkpoints") or {}).get("ne_every", 5))
 # the stable part also goes into the run's Parquet metadata; the sidecars add hashes, times, host
-stable = stable_record(sm.rule, cell, dict(sm.params.study), list(sm.input))
+config = {k: spec[k] for k in ("ne", "sim", "generations")}
+stable = stable_record(sm.rule, cell, config, list(sm.input), code=sm.params.kat_source)
 with open(sm.log[0], "w") as log:
     sys.stderr = log
-    run_ne_cell(Study.from_config(sm.config), cell, Path(sm.output.generations_parquet).parent, source,
-                progress=log, provenance=stable, checkpoint_every=every)
+    # an interrupted run resumes from its checkpoint (not an output: Snakemake leaves it in place)
+    run_ne(RunSpec.from_dict(spec), Path(sm.output.generations_parquet).parent,
+           source_population(cell["transfer"], source), progress=log, provenance=stable,
+           checkpoint_every=sm.params.checkpoint_every)
 end = time.time()
 for output in sm.output:
     write_sidecar(output, stable, start, end)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from kat.checkpoint import INTERVALS
 from kat.cli_types import (
     checked_sections,
     existing_file,
@@ -42,17 +43,18 @@ def add_evolve_parser(sub) -> None:
     )
     p.add_argument("--out", required=True, help="directory for the run's artifacts")
     p.add_argument("--quiet", action="store_true", help="no per-generation progress")
-    p.add_argument("--checkpoint-every", type=non_negative_int, default=5, metavar="N",
+    every = INTERVALS["ne_every"]
+    p.add_argument("--checkpoint-every", type=non_negative_int, default=every, metavar="N",
                    help="save the run's state to OUT/checkpoint.pkl every N generations and resume from it "
-                        "after an interruption (0: never; default 5)")
+                        f"after an interruption (0: never; default {every})")
     p.set_defaults(func=cmd_evolve)
 
 
 def cmd_evolve(args: argparse.Namespace) -> int:
     import sys
 
-    from kat.checkpoint import Checkpoint
-    from kat.ne.run import CHECKPOINT_FILE, RunSpec, evolve, load_population, write_run
+    from kat.layout import NE_ARTIFACTS
+    from kat.ne.run import RunSpec, load_population, run_ne
     from kat.ne.settings import NESettings
     from kat.sim.params import SimParams
 
@@ -69,18 +71,14 @@ def cmd_evolve(args: argparse.Namespace) -> int:
         spec = RunSpec(args.method, args.variant, args.task, args.seed, generations, settings, params)
     except (OSError, TypeError, ValueError) as exc:
         raise SystemExit(f"kat evolve: {exc}") from None
-    every = args.checkpoint_every
-    checkpoint = Checkpoint(Path(args.out) / CHECKPOINT_FILE, every) if every else None
-    result = evolve(spec, initial, progress=None if args.quiet else sys.stderr, checkpoint=checkpoint)
-    paths = write_run(result, args.out)
-    if checkpoint is not None:
-        checkpoint.clear()
+    result = run_ne(spec, args.out, initial, progress=None if args.quiet else sys.stderr,
+                    checkpoint_every=args.checkpoint_every)
     last = result.generations.iloc[-1]
     print(
         f"{spec.method}/{spec.variant} {spec.task} seed {spec.seed}: {generations} generations, final max "
         f"{last['max_objective_s']:.2f} s (performance {last['max_performance']:.3f}); "
         f"artifacts in {Path(args.out)}"
     )
-    for path in paths.values():
-        print(f"  {path}")
+    for name in NE_ARTIFACTS:
+        print(f"  {Path(args.out) / name}")
     return 0

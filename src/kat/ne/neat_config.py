@@ -2,7 +2,8 @@
 
 neat-python reads its configuration from a file and silently ignores unknown keys, so the file is
 written here from :class:`~kat.ne.settings.NESettings` rather than edited by hand. The reproduction
-class caps species sizes (Table 4.4: at most 30 genomes per species).
+class caps species sizes (Table 4.4: at most 30 genomes per species), a parameter of its own config
+section (so two configs in one process never share a cap).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import tempfile
 from pathlib import Path
 
 import neat
+from neat.config import ConfigParameter, DefaultClassConfig
 from neat.reproduction import DefaultReproduction
 
 from kat.ne.settings import NESettings
@@ -19,14 +21,19 @@ from kat.policies.activations import register_thesis_activations
 
 class CappedReproduction(DefaultReproduction):
     """DefaultReproduction whose species never spawn more than ``max_species_size`` offspring (when the
-    other species can absorb the excess); set ``max_species_size`` on the class config."""
+    other species can absorb the excess); ``max_species_size`` is a key of its config section."""
 
-    max_species_size: int | None = None
+    @classmethod
+    def parse_config(cls, param_dict):
+        # neat-python's own parameters (elitism, survival_threshold, min_species_size), then the cap
+        params = super().parse_config({k: v for k, v in param_dict.items() if k != "max_species_size"})
+        return DefaultClassConfig(param_dict, [*params._params, ConfigParameter("max_species_size", int)],
+                                  cls.__name__)
 
     def _adjust_spawn_exact(self, spawn_amounts, pop_size, min_species_size):
         spawn = super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
-        cap = self.max_species_size
-        if cap is None or cap * len(spawn) < pop_size:
+        cap = self.reproduction_config.max_species_size
+        if cap * len(spawn) < pop_size:
             return spawn
         spawn = list(spawn)
         excess = sum(max(0, s - cap) for s in spawn)
@@ -119,6 +126,7 @@ def config_sections(settings: NESettings, genome: dict) -> dict[str, dict]:
             "elitism": settings.elitism,
             "survival_threshold": settings.survival_threshold,
             "min_species_size": 2,
+            "max_species_size": settings.max_species_size,
         },
     }
 
@@ -149,6 +157,5 @@ def make_config(settings: NESettings, genome: dict) -> neat.Config:
             neat.DefaultGenome, CappedReproduction, neat.DefaultSpeciesSet, neat.DefaultStagnation, str(path)
         )
     register_thesis_activations(config.genome_config)
-    CappedReproduction.max_species_size = settings.max_species_size
     config.kat_sections = sections
     return config

@@ -12,9 +12,7 @@ import hashlib
 import itertools
 import json
 import pickle
-import random
 import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -26,15 +24,28 @@ from neat.innovation import InnovationTracker
 
 import kat
 from kat.checkpoint import Checkpoint, fingerprint
+from kat.code_hash import code_hash
 from kat.io import atomic_path, write_parquet
+from kat.layout import CHECKPOINT_FILE
+from kat.layout import NE_ARTIFACTS as ARTIFACTS
 from kat.ne.complexity import complexity
 from kat.ne.controllers import neat_io, neat_policy
-from kat.ne.evaluation import evaluate_policies
 from kat.ne.neat_config import genome_section, make_config
+from kat.ne.reporters import (
+    ChampionTracker,
+    CheckpointReporter,
+    Evaluated,
+    GenerationEvaluator,
+    GenerationRows,
+    ProgressLines,
+    RunState,
+    SpeciesReporter,
+    restore_state,
+)
 from kat.ne.settings import NESettings, check_method_variant
 from kat.ne.species_control import SpeciesControl
 from kat.ne.transfer import map_population
-from kat.search import BehaviourBounds, NoveltyArchive, behaviour_vectors, selection_scores
+from kat.search import NoveltyArchive
 from kat.sim.params import SimParams
 from kat.sim.task import Task
 
@@ -77,6 +88,13 @@ class RunSpec:
             raise ValueError(f"seed must be non-negative, got {self.seed}")
         if self.generations < 1:
             raise ValueError(f"generations must be at least 1, got {self.generations}")
+
+    @classmethod
+    def from_dict(cls, values: dict) -> RunSpec:
+        """The inverse of :meth:`to_dict` (as a workflow rule passes a cell's spec to its script)."""
+        return cls(values["method"], values["variant"], values["task"], int(values["seed"]),
+                   int(values["generations"]), NESettings.from_dict(values["ne"]),
+                   SimParams.from_dict(values["sim"]))
 
     def to_dict(self) -> dict:
         return {
@@ -173,56 +191,11 @@ def _population(spec: RunSpec, config, initial: SavedPopulation | None) -> neat.
     return population
 
 
-# The id counters neat-python keeps as itertools.count objects; pickling them (neat's __getstate__)
-# consumes a value from the live counter, so checkpoints save and restore them as plain integers.
-_COUNTERS = (
-    ("config", "genome_config", "node_indexer"),
-    ("species", "indexer"),
-    ("reproduction", "genome_indexer"),
-)
-
-
-def _counter_owner(population, path: tuple[str, ...]):
-    owner = population
-    for name in path[:-1]:
-        owner = getattr(owner, name)
-    return owner, path[-1]
-
-
-def _save_state(checkpoint: Checkpoint, key: str, population, kat_state: dict) -> None:
-    """Checkpoint ``population`` and kat's own state without disturbing the live run."""
-    counters, owners = {}, []
-    for path in _COUNTERS:
-        owner, name = _counter_owner(population, path)
-        counter = getattr(owner, name)
-        value = None if counter is None else next(counter)
-        counters[".".join(path)] = value
-        owners.append((owner, name, value))
-        setattr(owner, name, None)
-    try:
-        checkpoint.save(key, {"population": population, "kat": kat_state, "counters": counters,
-                              "random": random.getstate()})
-    finally:
-        for owner, name, value in owners:
-            setattr(owner, name, None if value is None else itertools.count(value))
-
-
-def _restore_state(saved: dict):
-    population = saved["population"]
-    for path in _COUNTERS:
-        owner, name = _counter_owner(population, path)
-        value = saved["counters"][".".join(path)]
-        setattr(owner, name, None if value is None else itertools.count(value))
-    random.setstate(saved["random"])
-    return population, saved["kat"]
-
-
 def run_key(spec: RunSpec, initial: SavedPopulation | None) -> str:
-    """What a checkpoint must belong to: the spec, the initial population and the kat source."""
-    from kat._numba_cache import source_hash
-
+    """What a checkpoint must belong to: the spec, the initial population and the code of an NE run
+    (the kat modules this module imports, transitively: an edit elsewhere keeps the checkpoint)."""
     start = pickle.dumps(initial, protocol=4) if initial is not None else b""
-    return fingerprint(spec.to_dict(), source_hash(), hashlib.sha256(start).hexdigest())
+    return fingerprint(spec.to_dict(), code_hash([__name__]), hashlib.sha256(start).hexdigest())
 
 
 def evolve(
@@ -236,6 +209,7 @@ def evolve(
     existing checkpoint of the same run is resumed; the result is the same either way."""
     settings = spec.settings
     task = Task.parse(spec.task)
+    label = f"{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}"
     config = make_config(settings, genome_config_section(spec.method, settings, task))
     population = _population(spec, config, initial)
     archive = None
@@ -246,132 +220,49 @@ def evolve(
             max_added_per_generation=settings.archive_add,
             threshold=settings.novelty_threshold,
         )
-    bounds = BehaviourBounds(passes_max=settings.passes_max)
-    control = SpeciesControl(settings, config)
-    rows, timing_rows = [], []
-    state = {"generation": 0, "last": None, "best": None}
+    state = RunState(archive, SpeciesControl(settings, config))
     key = run_key(spec, initial) if checkpoint is not None else ""
     saved = checkpoint.load(key) if checkpoint is not None else None
     if saved is not None:
-        population, kat_state = _restore_state(saved)
-        config = population.config
-        archive, control, rows, timing_rows, state = (
-            kat_state[k] for k in ("archive", "control", "rows", "timing_rows", "state")
-        )
+        population, state = restore_state(saved)
         if progress is not None:
-            print(f"[{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}] resuming after generation "
-                  f"{state['generation']} from {checkpoint.path}", file=progress, flush=True)
-    to_policy = controller(spec.method, settings, task, config.genome_config)
+            print(f"[{label}] resuming after generation {population.generation} from {checkpoint.path}",
+                  file=progress, flush=True)
+    evaluator = GenerationEvaluator(spec, task, controller(spec.method, settings, task,
+                                                           population.config.genome_config),
+                                    state.archive, label, progress)
+    reporters = [evaluator, GenerationRows(state, evaluator, settings.normaliser_seconds),
+                 ChampionTracker(state, evaluator), SpeciesReporter(state, evaluator)]
+    if progress is not None:
+        reporters.append(ProgressLines(evaluator, spec.generations, progress))
+    if checkpoint is not None:
+        reporters.append(CheckpointReporter(checkpoint, key, population, state, spec.generations))
+    for reporter in reporters:
+        population.add_reporter(reporter)
+    population.run(evaluator, spec.generations - population.generation)
+    return _result(spec, population.config, evaluator.last, state)
 
-    def evaluate_generation(genome_items, config_) -> None:
-        start = time.perf_counter()
-        g = state["generation"]
-        genomes = [genome for _, genome in genome_items]
-        ev = evaluate_policies(
-            [to_policy(genome) for genome in genomes],
-            task,
-            spec.sim,
-            settings.trials,
-            spec.seed,
-            g,
-            spec.workers,
-        )
-        objective = np.asarray(ev.hold_seconds, dtype=np.float64)
-        nonfinite = int((~np.isfinite(objective)).sum())
-        if nonfinite:
-            # The simulator cannot produce these; if it ever does, score them as the worst hold and say so
-            # (the count is in generations.parquet) rather than let NaN steer selection.
-            objective = np.where(np.isfinite(objective), objective, 0.0)
-            if progress is not None:
-                print(f"[{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}] generation {g + 1}: "
-                      f"{nonfinite} non-finite objectives counted as 0 s", file=progress, flush=True)
-        behaviours = behaviour_vectors(ev.passes, ev.dispersion, ev.ball_centre, bounds)
-        scores, stats = selection_scores(
-            spec.variant,
-            objective,
-            behaviours=behaviours,
-            genomes=genomes,
-            archive=archive,
-            rho=settings.rho,
-            c1=settings.gns_c1,
-            c2=settings.gns_c2,
-            c3=settings.gns_c3,
-        )
-        for genome, score in zip(genomes, scores):
-            genome.fitness = float(score)
-        best = int(np.argmax(objective))
-        champion = genomes[best]
-        nodes, connections, hidden = complexity(champion, config_.genome_config)
-        if state["best"] is None or objective[best] > state["best"][1]:
-            state["best"] = (copy.deepcopy(champion), float(objective[best]), g)
-        n_species = len(population.species.species)
-        norm = settings.normaliser_seconds
-        rows.append(
-            {
-                "generation": g,
-                "max_objective_s": float(objective.max()),
-                "mean_objective_s": float(objective.mean()),
-                "median_objective_s": float(np.median(objective)),
-                "max_performance": float(objective.max() / norm),
-                "mean_performance": float(objective.mean() / norm),
-                "median_performance": float(np.median(objective) / norm),
-                "max_score": float(np.max(scores)),
-                "mean_score": float(np.mean(scores)),
-                "mean_novelty": stats.mean if stats else np.nan,
-                "max_novelty": stats.max if stats else np.nan,
-                "archive_size": stats.archive_size if stats else 0,
-                "species": n_species,
-                "compatibility_threshold": control.threshold,
-                "pruning": control.pruning,
-                "champion_key": int(champion.key),
-                "champion_nodes": nodes,
-                "champion_connections": connections,
-                "champion_complexity": nodes + connections,
-                "champion_hidden": hidden,
-                "nonfinite_objectives": nonfinite,
-                "mean_complexity": float(
-                    np.mean([sum(complexity(x, config_.genome_config)[:2]) for x in genomes])
-                ),
-            }
-        )
-        state["last"] = (genomes, ev, scores, behaviours, objective)
-        control.update(n_species, float(objective.max()))
-        state["generation"] += 1
-        elapsed = time.perf_counter() - start
-        timing_rows.append({"generation": g, "wall_time_s": elapsed})
-        if progress is not None:
-            print(
-                f"[{spec.method}/{spec.variant}/{task.name}/seed {spec.seed}] generation {g + 1}/"
-                f"{spec.generations}: max {objective.max():.2f} s, mean {objective.mean():.2f} s, "
-                f"{n_species} species, {elapsed:.1f} s",
-                file=progress,
-                flush=True,
-            )
 
-    # One generation at a time (the same as run(n): no fitness termination), checkpointing between them.
-    while state["generation"] < spec.generations:
-        population.run(evaluate_generation, 1)
-        if checkpoint is not None and checkpoint.due(state["generation"], spec.generations):
-            kat_state = {"archive": archive, "control": control, "rows": rows, "timing_rows": timing_rows,
-                         "state": state}
-            _save_state(checkpoint, key, population, kat_state)
-
-    genomes, ev, scores, behaviours, objective = state["last"]
+def _result(spec: RunSpec, config, last: Evaluated, state: RunState) -> RunResult:
+    """The run's outputs: the rows, the final generation as evaluated, the population and champion."""
+    settings, task = spec.settings, Task.parse(spec.task)
+    genomes, ev, objective, behaviours = last.genomes, last.evaluation, last.objective, last.behaviours
+    sizes = [complexity(x, config.genome_config) for x in genomes]
     final = pd.DataFrame(
         {
             "genome": [int(x.key) for x in genomes],
             "objective_s": objective,
             "performance": objective / settings.normaliser_seconds,
-            "score": np.asarray(scores, dtype=np.float64),
+            "score": np.asarray(last.scores, dtype=np.float64),
             "passes": ev.passes,
             "dispersion": ev.dispersion,
             "ball_centre": ev.ball_centre,
             "behaviour_passes": behaviours[:, 0],
             "behaviour_dispersion": behaviours[:, 1],
             "behaviour_ball_centre": behaviours[:, 2],
-            "nodes": [complexity(x, config.genome_config)[0] for x in genomes],
-            "connections": [complexity(x, config.genome_config)[1] for x in genomes],
-            "hidden": [complexity(x, config.genome_config)[2] for x in genomes],
+            "nodes": [size[0] for size in sizes],
+            "connections": [size[1] for size in sizes],
+            "hidden": [size[2] for size in sizes],
         }
     )
     final["complexity"] = final["nodes"] + final["connections"]
@@ -387,7 +278,7 @@ def evolve(
         max_node,
         settings.neat_inputs,
     )
-    best_genome, best_objective, best_generation = state["best"]
+    best_genome, best_objective, best_generation = state.champion
     champion = genome_to_json(best_genome, config.genome_config)
     champion.update(
         {
@@ -400,7 +291,7 @@ def evolve(
             "seed": spec.seed,
         }
     )
-    return RunResult(spec, pd.DataFrame(rows), pd.DataFrame(timing_rows), final, saved, champion)
+    return RunResult(spec, pd.DataFrame(state.rows), pd.DataFrame(state.timings), final, saved, champion)
 
 
 def genome_to_json(genome, genome_config) -> dict:
@@ -432,16 +323,6 @@ def genome_to_json(genome, genome_config) -> dict:
     }
 
 
-CHECKPOINT_FILE = "checkpoint.pkl"  # only while a run is unfinished
-ARTIFACTS = (
-    "generations.parquet",
-    "population.parquet",
-    "population.pkl",
-    "champion.json",
-    "timings.parquet",
-)
-
-
 def write_run(result: RunResult, out_dir: str | Path, provenance: dict | None = None) -> dict[str, Path]:
     """Write a run's artifacts atomically; everything but timings.parquet is a pure function of the spec."""
     out = Path(out_dir)
@@ -457,6 +338,28 @@ def write_run(result: RunResult, out_dir: str | Path, provenance: dict | None = 
         tmp.write_text(json.dumps(result.champion, indent=1, sort_keys=True) + "\n")
     write_parquet(result.timings, paths["timings.parquet"], meta)
     return paths
+
+
+def run_ne(spec: RunSpec, out_dir: str | Path, initial: SavedPopulation | None = None,
+           progress: TextIO | None = sys.stderr, provenance: dict | None = None,
+           checkpoint_every: int = 0) -> RunResult:
+    """Evolve and write the artifacts: :func:`evolve` then :func:`write_run`; with ``checkpoint_every``
+    > 0 the run checkpoints to ``out_dir/checkpoint.pkl`` every that many generations, resumes from it
+    after an interruption, and removes it once the artifacts are written (as :func:`kat.td.run.run_td`)."""
+    checkpoint = Checkpoint(Path(out_dir) / CHECKPOINT_FILE, checkpoint_every) if checkpoint_every else None
+    result = evolve(spec, initial, progress, checkpoint)
+    write_run(result, out_dir, provenance)
+    if checkpoint is not None:
+        checkpoint.clear()
+    return result
+
+
+def source_population(transfer: str, source_dir: str | Path | None) -> SavedPopulation | None:
+    """The initial population of a cell: a ``bt`` cell's source run's final one, else None (from
+    scratch); a ``bt`` cell needs its source run and only a ``bt`` cell takes one."""
+    if (transfer == "bt") != (source_dir is not None):
+        raise ValueError("a bt cell needs its source run, and only a bt cell takes one")
+    return load_population(Path(source_dir) / "population.pkl") if source_dir is not None else None
 
 
 def load_population(path: str | Path) -> SavedPopulation:

@@ -12,7 +12,14 @@ network, a HyperNEAT substrate) plugs in by
    batch as a :class:`PolicyTable`, e.g. a whole generation of genomes times trials.
 """
 
-from kat.policies.baselines import BASELINES, HandCoded, Hold, Random, make_baseline
-from kat.policies.table import Policy, PolicyTable
+from typing import TYPE_CHECKING
+
+from kat._lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, as imports (kat.code_hash reads these; they load on first use)
+    from kat.policies.baselines import BASELINES, HandCoded, Hold, Random, make_baseline
+    from kat.policies.table import Policy, PolicyTable
 
 __all__ = ["BASELINES", "HandCoded", "Hold", "Policy", "PolicyTable", "Random", "make_baseline"]
+
+__getattr__ = lazy_exports(__name__, __file__)

@@ -11,23 +11,10 @@ import math
 
 import numba as nb
 
+from kat.policies.kinds import ACTIVATIONS
+
 # ids used by the compiled code; the order is part of the array format of compiled networks
-NAMES = (
-    "sigmoid",
-    "tanh",
-    "sin",
-    "gauss",
-    "relu",
-    "identity",
-    "clamped",
-    "abs",
-    # thesis Table 4.4 (CPPN)
-    "thesis_identity",
-    "thesis_gauss",
-    "bipolar_sigmoid",
-    "thesis_abs",
-    "sine",
-)
+NAMES = ACTIVATIONS
 IDS = {name: i for i, name in enumerate(NAMES)}
 THESIS_CPPN = ("thesis_identity", "thesis_gauss", "bipolar_sigmoid", "thesis_abs", "sine")
 

@@ -48,7 +48,7 @@ def HandCoded() -> Policy:
     return Policy(kinds.HANDCODED, "handcoded")
 
 
-BASELINES = {"hold": Hold, "random": Random, "handcoded": HandCoded}
+BASELINES = dict(zip(kinds.BASELINE_NAMES, (Hold, Random, HandCoded), strict=True))
 
 
 def make_baseline(name: str) -> Policy:

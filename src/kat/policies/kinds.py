@@ -1,4 +1,5 @@
-"""Policy kinds: the integers the compiled decision dispatch switches on, and what each needs to see."""
+"""Policy kinds and activation functions: the integers compiled code switches on, and their names (a
+module without numba, so that configuration checks can name them without compiling anything)."""
 
 HOLD = 0
 RANDOM = 1
@@ -9,3 +10,24 @@ HYPERNEAT = 5  # HyperNEAT substrate over the bird's-eye view
 
 NAMES = {HOLD: "hold", RANDOM: "random", HANDCODED: "handcoded", NEAT: "neat", NEAT_FULL: "neat_full",
          HYPERNEAT: "hyperneat"}
+BASELINE_KINDS = (HOLD, RANDOM, HANDCODED)  # the fixed policies (kat.policies.baselines)
+BASELINE_NAMES = tuple(NAMES[k] for k in BASELINE_KINDS)
+
+# activation ids used by the compiled code (kat.policies.activations); the order is part of the array
+# format of compiled networks
+ACTIVATIONS = (
+    "sigmoid",
+    "tanh",
+    "sin",
+    "gauss",
+    "relu",
+    "identity",
+    "clamped",
+    "abs",
+    # thesis Table 4.4 (CPPN)
+    "thesis_identity",
+    "thesis_gauss",
+    "bipolar_sigmoid",
+    "thesis_abs",
+    "sine",
+)

@@ -22,7 +22,6 @@ from kat.search.scores import (
     DEFAULT_RHO,
     VARIANTS,
     NoveltyStats,
-    mean_hold_time,
     normalise,
     selection_scores,
 )
@@ -42,7 +41,6 @@ __all__ = [
     "genotypic_distance",
     "longest_genome",
     "mean_abs_distances",
-    "mean_hold_time",
     "mean_knn_distance",
     "normalise",
     "pairwise_genotypic_distances",

@@ -34,14 +34,6 @@ class NoveltyStats:
     admitted: int
 
 
-def mean_hold_time(episode_lengths: np.ndarray) -> np.ndarray:
-    """Eq. 3.9: each genome's mean episode length over its trials, from an (N, trials) array."""
-    lengths = np.asarray(episode_lengths, dtype=np.float64)
-    if lengths.ndim != 2 or lengths.shape[1] == 0:
-        raise ValueError(f"episode_lengths must have shape (N, trials >= 1), got {lengths.shape}")
-    return lengths.mean(axis=1)
-
-
 def normalise(values: np.ndarray, bounds: tuple[float, float] | None = None) -> np.ndarray:
     """Map values into [0, 1] (eq. 4.1). bounds=None: min-max over the given values (the current
     population), all-equal -> 0. bounds=(lo, hi): experimenter-set bounds as in eq. 4.1, clipped."""

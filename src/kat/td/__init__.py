@@ -6,12 +6,17 @@ episodes), :func:`run_td` (one run's artifacts), :func:`load_run`, :func:`transf
 :func:`transfer_metrics`. Choices and sources: docs/fidelity.md, "TD learning".
 """
 
-from kat.td.config import TDConfig, default_episodes
-from kat.td.learn import Learner
-from kat.td.metrics import transfer_metrics
-from kat.td.run import TDRunSpec, Transfer, load_run, run_td
-from kat.td.tiles import TileCoding
-from kat.td.transfer import transfer_weights
+from typing import TYPE_CHECKING
+
+from kat._lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, as imports (kat.code_hash reads these; they load on first use)
+    from kat.td.config import TDConfig, default_episodes
+    from kat.td.learn import Learner
+    from kat.td.metrics import transfer_metrics
+    from kat.td.run import TDRunSpec, Transfer, load_run, run_td
+    from kat.td.tiles import TileCoding
+    from kat.td.transfer import transfer_weights
 
 __all__ = [
     "Learner",
@@ -25,3 +30,5 @@ __all__ = [
     "transfer_metrics",
     "transfer_weights",
 ]
+
+__getattr__ = lazy_exports(__name__, __file__)

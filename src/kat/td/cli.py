@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from kat.checkpoint import INTERVALS
 from kat.cli_types import (
     TD_RUN_KEYS,
     algorithm_name,
@@ -42,9 +43,10 @@ def add_td_parser(sub) -> None:
                      help="override a TD parameter, e.g. --set lam=0.5 (repeatable)")
     run.add_argument("--out", required=True, help="directory for the run's artifacts")
     run.add_argument("--quiet", action="store_true", help="no per-block progress")
-    run.add_argument("--checkpoint-every", type=non_negative_int, default=10, metavar="N",
+    every = INTERVALS["td_every"]
+    run.add_argument("--checkpoint-every", type=non_negative_int, default=every, metavar="N",
                      help="save the learner's state to OUT/checkpoint.pkl every N episode blocks and resume "
-                          "from it after an interruption (0: never; default 10)")
+                          f"from it after an interruption (0: never; default {every})")
     run.set_defaults(func=cmd_td_run)
 
     met = tsub.add_parser("metrics", help="§5.5.3 transfer metrics from run logs (curves averaged over runs)")

@@ -6,10 +6,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from kat.settings import from_mapping
 from kat.sim.task import SOURCE_TASK, Task
-from kat.td.tiles import TileCoding
+
+if TYPE_CHECKING:
+    from kat.td.tiles import TileCoding
 
 ALGORITHMS = ("sarsa", "q")
 TERMINAL_REWARDS = ("elapsed", "negated")
@@ -69,7 +72,8 @@ class TDConfig:
             raise ValueError(f"block must be at least 1, got {self.block}")
         if not self.norm_seconds > 0.0:
             raise ValueError(f"norm_seconds must be positive, got {self.norm_seconds}")
-        self.coding("3v2")  # validates the tile parameters
+        # the tile parameters are checked by the configuration's rules and by TileCoding.for_task when a
+        # run builds its coding (before its first episode), without compiling anything here
 
     @classmethod
     def from_dict(cls, values: dict | None) -> TDConfig:
@@ -92,6 +96,8 @@ class TDConfig:
 
     def coding(self, task: Task | str) -> TileCoding:
         """The tile coding of ``task``'s state vector under these parameters."""
+        from kat.td.tiles import TileCoding  # compiled: loaded only when a run needs it
+
         return TileCoding.for_task(task, self.n_tilings, self.distance_width, self.angle_width,
                                    self.centre_range, self.pair_range, self.angle_range)
 

@@ -25,7 +25,9 @@ import pandas as pd
 
 import kat
 from kat.checkpoint import Checkpoint, fingerprint
+from kat.code_hash import code_hash
 from kat.io import atomic_path, write_parquet
+from kat.layout import CHECKPOINT_FILE, TD_ARTIFACTS
 from kat.sim.params import SimParams
 from kat.sim.state import END_CAP, END_OUT_OF_BOUNDS, END_TURNOVER
 from kat.sim.task import Task
@@ -34,8 +36,7 @@ from kat.td.learn import Learner
 from kat.td.tiles import TileCoding
 from kat.td.transfer import MAPPINGS, transfer_weights
 
-LOG_FILE, WEIGHTS_FILE, RUN_FILE = "log.parquet", "weights.npy", "run.json"
-CHECKPOINT_FILE = "checkpoint.pkl"  # only while a run is unfinished
+LOG_FILE, WEIGHTS_FILE, RUN_FILE = TD_ARTIFACTS
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,17 @@ class TDRunSpec:
         if self.episodes < 1:
             raise ValueError(f"episodes must be at least 1, got {self.episodes}")
 
+    @classmethod
+    def from_dict(cls, values: dict, transfer: str = "source",
+                  source_dir: str | Path | None = None) -> TDRunSpec:
+        """A spec from plain data (:meth:`kat.study.Study.td_spec`); ``source_dir`` is the source run
+        whose weights a ``bt`` cell transfers (a ``bt`` cell needs one, only a ``bt`` cell takes one)."""
+        if (transfer == "bt") != (source_dir is not None):
+            raise ValueError("a bt cell needs its source run, and only a bt cell takes one")
+        return cls(values["task"], int(values["seed"]), TDConfig.from_dict(values["td"]),
+                   int(values["episodes"]), SimParams.from_dict(values["sim"]),
+                   Transfer(load_run(source_dir)) if source_dir is not None else None)
+
     def describe(self) -> dict:
         return {"kind": "td", "task": self.task, "seed": self.seed, "episodes": self.episodes,
                 "td": self.config.to_dict(), "sim": self.params.to_dict(),
@@ -130,10 +142,9 @@ def _block_row(spec: TDRunSpec, block: int, outcomes) -> dict:
 
 
 def run_key(spec: TDRunSpec) -> str:
-    """What a checkpoint must belong to: the spec (with its transfer source) and the kat source."""
-    from kat._numba_cache import source_hash
-
-    return fingerprint(spec.describe(), source_hash())
+    """What a checkpoint must belong to: the spec (with its transfer source) and the code of a TD run
+    (the kat modules this module imports, transitively: an edit elsewhere keeps the checkpoint)."""
+    return fingerprint(spec.describe(), code_hash([__name__]))
 
 
 def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr,

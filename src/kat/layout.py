@@ -1,0 +1,18 @@
+"""Where a study's files live: the results root, each run's directory and artifacts, and the checkpoint
+of an unfinished run. The workflow rules, the runs, the aggregation and ``kat verify`` all take these
+names from here, so they cannot disagree."""
+
+RESULTS = "results"  # the workflow's results root, relative to its working directory
+NE_PATTERN = "runs/ne/method~{method}/variant~{variant}/task~{task}/transfer~{transfer}/seed~{seed}"
+TD_PATTERN = "runs/td/algorithm~{algorithm}/task~{task}/transfer~{transfer}/seed~{seed}"
+# what a finished run leaves in its directory (kat.ne.run.write_run, kat.td.run.write_run)
+NE_ARTIFACTS = (
+    "generations.parquet",
+    "population.parquet",
+    "population.pkl",
+    "champion.json",
+    "timings.parquet",
+)
+TD_ARTIFACTS = ("log.parquet", "weights.npy", "run.json")
+# present only while a run is unfinished: not an artifact, so Snakemake leaves it for the rerun
+CHECKPOINT_FILE = "checkpoint.pkl"
