@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import kat.ne.run as ne_run
+import kat.ne.reporters as reporters
 from kat.analysis import figures, measures
 from kat.analysis.catalogue import build_tables, write_claims
 from kat.analysis.claims import INCONCLUSIVE, evaluate_claims
@@ -117,14 +117,14 @@ def test_a_malformed_aggregate_is_refused():
 
 
 def test_non_finite_objectives_are_counted_as_zero_and_reported(monkeypatch, capsys):
-    real = ne_run.evaluate_policies
+    real = reporters.evaluate_policies
 
     def broken(*args, **kwargs):
         ev = real(*args, **kwargs)
         ev.hold_seconds[:2] = [np.nan, np.inf]
         return ev
 
-    monkeypatch.setattr(ne_run, "evaluate_policies", broken)
+    monkeypatch.setattr(reporters, "evaluate_policies", broken)
     spec = RunSpec("neat", "os", "3v2", 0, 2, NESettings.from_dict({"pop_size": 6, "trials": 1}),
                    SimParams(max_cycles=200))
     result = evolve(spec, progress=__import__("sys").stderr)

@@ -21,20 +21,21 @@ from kat.td.config import TDConfig
 from kat.validation import (
     CHECKPOINT_DEFAULTS,
     NE_RULES,
-    REQUIRED,
     REQUIRED_TOP,
+    SCHEMA_FILE,
     SECTIONS,
     SIM_RULES,
     TD_RULES,
     TOP_LEVEL,
     ConfigError,
     check_config,
+    schema_yaml,
     validate_config,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "config" / "tiny.yaml"
-SCHEMA_PATH = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA_PATH = ROOT / SCHEMA_FILE
 SCHEMA = yaml.safe_load(SCHEMA_PATH.read_text())
 SHIPPED = [ROOT / "config" / "config.yaml", ROOT / "config" / "thesis.yaml", TINY]
 DELETE = object()
@@ -282,39 +283,25 @@ def test_snakemake_fills_in_the_checkpoint_defaults_from_the_schema():
 # ---- the schema and the Python rules agree ----
 
 
-def _strip(fragment: dict) -> dict:
-    return {k: v for k, v in fragment.items() if k not in ("description", "default")}
-
-
 def test_the_rules_cover_every_setting_and_accept_every_default():
     td_fields = {f.name for f in dataclasses.fields(TDConfig)}
     assert set(NE_RULES) == {f.name for f in dataclasses.fields(NESettings)}
-    assert set(TD_RULES) == td_fields | {"source_episodes", "target_episodes"}
+    assert set(TD_RULES) == td_fields
     assert set(SIM_RULES) == {f.name for f in dataclasses.fields(SimParams)}
     for rules, cls in ((NE_RULES, NESettings), (TD_RULES, TDConfig), (SIM_RULES, SimParams)):
         for f in dataclasses.fields(cls):
             assert rules[f.name].accepts(f.default), (cls.__name__, f.name, f.default)
 
 
-def test_the_schema_documents_every_key_with_the_same_rules():
+def test_the_schema_file_is_generated_from_the_rules():
+    # one declaration: the schema is written from kat.validation's rules and defaults
+    assert SCHEMA_PATH.read_text() == schema_yaml(), "python -m kat.validation > " + SCHEMA_FILE
     props = SCHEMA["properties"]
-    assert SCHEMA["additionalProperties"] is False
     assert tuple(props) == TOP_LEVEL and set(SCHEMA["required"]) == set(REQUIRED_TOP)
     for section, rules in SECTIONS.items():
-        schema = props[section]
-        assert schema["type"] == "object" and schema["additionalProperties"] is False, section
-        assert set(schema.get("required", ())) == set(REQUIRED.get(section, ())), section
-        assert set(schema["properties"]) == set(rules), section
-        for key, rule in rules.items():
-            entry = schema["properties"][key]
-            assert entry.get("description") or section == "baselines", f"{section}.{key} is undocumented"
-            if isinstance(rule, str):  # study.seeds: a count or a list
-                continue
-            assert _strip(entry) == rule.schema(), f"{section}.{key}"
-    assert _strip(props["tasks"]) == {"type": "array", "minItems": 1, "uniqueItems": True,
-                                      "items": SECTIONS["study"]["source_task"].schema()}
-    defaults = {k: v["default"] for k, v in props["checkpoints"]["properties"].items()}
-    assert defaults == CHECKPOINT_DEFAULTS
+        assert set(props[section]["properties"]) == set(rules), section
+    assert props["ne"]["properties"]["rho"]["description"] == "default 0.6"
+    assert {k: v["default"] for k, v in props["checkpoints"]["properties"].items()} == CHECKPOINT_DEFAULTS
 
 
 # ---- through the workflow: refused by a dry run, before any job ----

@@ -134,8 +134,6 @@ def test_missing_inputs_and_mixed_archives_rejected():
         selection_scores("ogn", OBJECTIVE, archive=NoveltyArchive())
     with pytest.raises(ValueError, match="shape"):
         selection_scores("ns", OBJECTIVE, behaviours=BEHAVIOURS[:2], archive=NoveltyArchive())
-    with pytest.raises(ValueError, match="rho"):
-        selection_scores("ons", OBJECTIVE, behaviours=BEHAVIOURS, archive=NoveltyArchive(), rho=1.5)
     archive = NoveltyArchive()
     selection_scores("ns", OBJECTIVE, behaviours=BEHAVIOURS, archive=archive)
     with pytest.raises(ValueError, match="separate archive"):

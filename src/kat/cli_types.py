@@ -19,7 +19,7 @@ from pathlib import Path
 import yaml
 
 ArgumentTypeError = argparse.ArgumentTypeError
-TD_RUN_KEYS = ("source_episodes", "target_episodes")  # td keys of the workflow config, not of TDConfig
+TD_RUN_KEYS = ("source_episodes", "target_episodes")  # the study's run lengths; a single run takes --episodes
 
 
 def _bad(text: str, allowed: str) -> ArgumentTypeError:

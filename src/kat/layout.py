@@ -1,6 +1,13 @@
-"""Where a study's files live: the results root, each run's directory and artifacts, and the checkpoint
-of an unfinished run. The workflow rules, the runs, the aggregation and ``kat verify`` all take these
+"""A study's coordinates and where its files live: the methods, variants, algorithms and transfers of
+its cells, the results root, each run's directory and artifacts, and the checkpoint of an unfinished
+run. The workflow rules, the runs, the aggregation and ``kat verify`` all take these
 names from here, so they cannot disagree."""
+
+# the values of a cell's coordinates (kat.study); the wildcard constraints of the rules are these
+METHODS = ("neat", "hyperneat")
+VARIANTS = ("os", "ns", "ons", "gns", "ogn")
+ALGORITHMS = ("sarsa", "q")
+TRANSFERS = ("source", "bt", "nt")
 
 RESULTS = "results"  # the workflow's results root, relative to its working directory
 NE_PATTERN = "runs/ne/method~{method}/variant~{variant}/task~{task}/transfer~{transfer}/seed~{seed}"

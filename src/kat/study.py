@@ -15,13 +15,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from kat.checkpoint import INTERVALS
-from kat.layout import NE_ARTIFACTS, NE_PATTERN, RESULTS, TD_ARTIFACTS, TD_PATTERN  # noqa: F401
+from kat.layout import (  # noqa: F401  (re-exported: kat.study.NE_PATTERN, ...)
+    NE_ARTIFACTS,
+    NE_PATTERN,
+    RESULTS,
+    TD_ARTIFACTS,
+    TD_PATTERN,
+    TRANSFERS,
+)
 from kat.ne.settings import METHODS, VARIANTS, NESettings
 from kat.sim.params import SimParams
 from kat.sim.task import Task
 from kat.td.config import ALGORITHMS, TDConfig
-
-TRANSFERS = ("source", "bt", "nt")
 
 
 def seed_label(seed: int) -> str:
@@ -40,8 +45,6 @@ class Study:
     algorithms: tuple[str, ...]
     ne: NESettings
     td: TDConfig
-    td_source_episodes: int
-    td_target_episodes: int
     sim: SimParams
     # checkpoint intervals of the runs (generations, episode blocks; 0: never), kat.checkpoint.INTERVALS
     ne_checkpoint_every: int
@@ -79,11 +82,6 @@ class Study:
             bad = [v for v in values if v not in allowed]
             if bad:
                 raise ValueError(f"study.{name}: unknown {bad}; allowed: {list(allowed)}")
-        td = dict(config.get("td") or {})
-        td_source = int(td.pop("source_episodes", 4500))
-        td_target = int(td.pop("target_episodes", 15000))
-        if td_source < 1 or td_target < 1:
-            raise ValueError("td.source_episodes and td.target_episodes must be at least 1")
         every = INTERVALS | (config.get("checkpoints") or {})
         return cls(
             source.name,
@@ -93,9 +91,7 @@ class Study:
             variants,
             algorithms,
             NESettings.from_dict(config.get("ne")),
-            TDConfig.from_dict(td),
-            td_source,
-            td_target,
+            TDConfig.from_dict(config.get("td")),
             SimParams.from_dict(config.get("sim")),
             int(every["ne_every"]),
             int(every["td_every"]),
@@ -148,7 +144,7 @@ class Study:
         return self.ne.source_generations if transfer == "source" else self.ne.target_generations
 
     def td_episodes(self, transfer: str) -> int:
-        return self.td_source_episodes if transfer == "source" else self.td_target_episodes
+        return self.td.source_episodes if transfer == "source" else self.td.target_episodes
 
 
 def ne_dir(results: str | Path, cell: dict) -> Path:

@@ -7,10 +7,12 @@ It covers unknown keys (with a "did you mean" suggestion), wrong types (a string
 number is expected), out-of-range values and inconsistent combinations (a species cap that cannot hold
 the population, a target task smaller than the source, a TD block longer than a run, ...).
 
-The rules of every key are declared here once (:data:`SECTIONS`); the JSON schema
-``workflow/schemas/config.schema.yaml`` documents the same keys with the same bounds (the tests check
-that the two agree). :func:`check_section` and :func:`check_setting` check one section or one
-``--set KEY=VALUE`` override, for the command line (:mod:`kat.cli_types`).
+The rules of every key are declared here once (:data:`SECTIONS`, one line per key: its rule and, where
+the name does not say it, what it means); the JSON schema ``workflow/schemas/config.schema.yaml`` is
+generated from them and the settings' defaults (:func:`json_schema`; ``python -m kat.validation``), and
+:class:`~kat.ne.settings.NESettings` checks itself with them. :func:`check_section` and
+:func:`check_setting` check one section or one ``--set KEY=VALUE`` override, for the command line
+(:mod:`kat.cli_types`).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from kat.ne.settings import METHODS, NEAT_INPUTS, VARIANTS, NESettings
 from kat.policies.kinds import ACTIVATIONS, BASELINE_NAMES
 from kat.sim.params import BEV_VALUES, NOISE_SHAPES, SimParams
 from kat.sim.task import Task
-from kat.td.config import ALGORITHMS, SOURCE_EPISODES, TARGET_EPISODES, TERMINAL_REWARDS, TDConfig
+from kat.td.config import ALGORITHMS, TERMINAL_REWARDS, TDConfig
 
 TASK_PATTERN = re.compile(r"^[0-9]+v[0-9]+$")
 MAX_PLAYERS = 16  # as kat.sim.task.Task
@@ -101,6 +103,11 @@ class Rule:
     high_open: bool = False
     choices: tuple[str, ...] = ()
     nullable: bool = False
+    doc: str = ""  # what the key means, for the schema (its default is added there)
+
+    def about(self, doc: str) -> Rule:
+        """This rule with a description of its key."""
+        return dataclasses.replace(self, doc=doc)
 
     def allowed(self) -> str:
         if self.kind == "boolean":
@@ -158,7 +165,7 @@ class Rule:
         return ""
 
     def schema(self) -> dict:
-        """The JSON-schema fragment of this rule (compared with workflow/schemas/config.schema.yaml)."""
+        """The JSON-schema fragment of this rule (without the description)."""
         if self.kind == "choice":
             out: dict = {"enum": list(self.choices)}
         elif self.kind == "task":
@@ -201,6 +208,10 @@ class ListRule:
 
     item: Rule
     min_items: int = 1
+    doc: str = ""
+
+    def about(self, doc: str) -> ListRule:
+        return dataclasses.replace(self, doc=doc)
 
     def allowed(self) -> str:
         items = self.item.allowed()
@@ -264,7 +275,7 @@ NE_RULES: dict[str, Rule] = {
     "prune_conn_delete_prob": PROBABILITY,
     "prune_node_delete_prob": PROBABILITY,
     "neat_inputs": choice(NEAT_INPUTS),
-    "neat_activation": choice(ACTIVATIONS),
+    "neat_activation": choice(ACTIVATIONS).about("the NEAT network's activation"),
     "novelty_k": COUNT,
     "archive_size": COUNT,
     "archive_add": integer(0),
@@ -293,12 +304,12 @@ TD_RULES: dict[str, Rule] = {
     "angle_range": POSITIVE,
     "block": COUNT,
     "norm_seconds": POSITIVE,
-    "source_episodes": COUNT,
-    "target_episodes": COUNT,
+    "source_episodes": COUNT.about("learning episodes in the source task"),
+    "target_episodes": COUNT.about("learning episodes in a target task"),
 }
 
 SIM_RULES: dict[str, Rule] = {
-    "half_width": POSITIVE,
+    "half_width": POSITIVE.about("half the side of the square field (m)"),
     "player_speed_max": NON_NEGATIVE,
     "player_accel_max": NON_NEGATIVE,
     "player_decay": number(0, 1, high_open=True),
@@ -312,13 +323,14 @@ SIM_RULES: dict[str, Rule] = {
     "ball_accel_max": NON_NEGATIVE,
     "kick_power_rate": POSITIVE,
     "max_power": POSITIVE,
-    "ball_rand": NON_NEGATIVE,
-    "kick_rand": NON_NEGATIVE,
-    "player_rand": NON_NEGATIVE,
-    "player_noise": BOOLEAN,
-    "noise_shape": choice(NOISE_SHAPES),
-    "turnover_cycles": COUNT,
-    "max_cycles": COUNT,
+    "ball_rand": NON_NEGATIVE.about("ball movement noise"),
+    "kick_rand": NON_NEGATIVE.about("kick noise"),
+    "player_rand": NON_NEGATIVE.about("player movement noise (when player_noise)"),
+    "player_noise": BOOLEAN.about("apply player movement noise (thesis text; the released code did not)"),
+    "noise_shape": choice(NOISE_SHAPES).about("movement noise uniform in the square (rcssserver) or the "
+                                              "disc"),
+    "turnover_cycles": COUNT.about("cycles of taker control that end an episode"),
+    "max_cycles": COUNT.about("episode cap (Table 4.4 iterations per trial)"),
     "turn_threshold_deg": number(0, 180),
     "hold_tolerance": NON_NEGATIVE,
     "getopen_radius": NON_NEGATIVE,
@@ -328,20 +340,21 @@ SIM_RULES: dict[str, Rule] = {
     "pass_lead_cycles": integer(0),
     "mark_distance": NON_NEGATIVE,
     "mark_skip": NON_NEGATIVE,
-    "horizon": COUNT,
-    "bev_values": choice(BEV_VALUES),
+    "horizon": COUNT.about("cycles of ball prediction for interception"),
+    "bev_values": choice(BEV_VALUES).about("bird's-eye-view painting values"),
 }
 
 SEEDS_ALLOWED = "a count >= 1 (seeds 0..n-1) or a non-empty list of distinct integers >= 0"
 
+_NONE = "an empty list means a study without"
 STUDY_RULES: dict[str, Rule | ListRule | str] = {
-    "source_task": TASK,
-    "target_tasks": ListRule(TASK),
+    "source_task": TASK.about("the source task (3v2 in the thesis); default 3v2"),
+    "target_tasks": ListRule(TASK).about("target tasks; each larger than the source (at least its keepers "
+                                         "and takers), not the source"),
     "seeds": "seeds",  # special: a count or a list
-    # an empty list of methods, variants or algorithms: a study without NE (or TD) runs
-    "ne_methods": ListRule(choice(METHODS), min_items=0),
-    "ne_variants": ListRule(choice(VARIANTS), min_items=0),
-    "td_algorithms": ListRule(choice(ALGORITHMS), min_items=0),
+    "ne_methods": ListRule(choice(METHODS), 0).about(f"NE methods; default all; {_NONE} NE runs"),
+    "ne_variants": ListRule(choice(VARIANTS), 0).about(f"NE searches; default all; {_NONE} NE runs"),
+    "td_algorithms": ListRule(choice(ALGORITHMS), 0).about(f"TD learners; default all; {_NONE} TD runs"),
 }
 
 BASELINE_RULES: dict[str, Rule | ListRule] = {
@@ -350,7 +363,10 @@ BASELINE_RULES: dict[str, Rule | ListRule] = {
     "seed": integer(0),
 }
 
-CHECKPOINT_RULES: dict[str, Rule] = {"ne_every": integer(0), "td_every": integer(0)}
+CHECKPOINT_RULES: dict[str, Rule] = {
+    "ne_every": integer(0).about("generations between NE run checkpoints; 0 = never"),
+    "td_every": integer(0).about("episode blocks between TD run checkpoints; 0 = never"),
+}
 
 SECTIONS: dict[str, dict] = {
     "study": STUDY_RULES,
@@ -366,7 +382,7 @@ REQUIRED = {"study": ("target_tasks",), "baselines": ("policies", "episodes", "s
 SECTION_WHAT = {
     "study": "a mapping of the study's cells (source_task, target_tasks, seeds, ne_methods, ...)",
     "ne": "a mapping of neuro-evolution settings (kat.ne.settings.NESettings)",
-    "td": "a mapping of TD settings (kat.td.config.TDConfig, source_episodes, target_episodes)",
+    "td": "a mapping of TD settings (kat.td.config.TDConfig)",
     "sim": "a mapping of simulator parameters (kat.sim.SimParams)",
     "baselines": "a mapping with policies, episodes and seed",
     "checkpoints": "a mapping with ne_every and td_every",
@@ -374,11 +390,9 @@ SECTION_WHAT = {
 
 
 def _defaults() -> dict[str, dict]:
-    td = {f.name: f.default for f in dataclasses.fields(TDConfig)}
-    td |= {"source_episodes": SOURCE_EPISODES, "target_episodes": TARGET_EPISODES}
     return {
         "ne": {f.name: f.default for f in dataclasses.fields(NESettings)},
-        "td": td,
+        "td": {f.name: f.default for f in dataclasses.fields(TDConfig)},
         "sim": {f.name: f.default for f in dataclasses.fields(SimParams)},
         "checkpoints": dict(CHECKPOINT_DEFAULTS),
     }
@@ -569,3 +583,77 @@ def validate_config(config: Any, *, complete: bool = True) -> None:
     problems = check_config(config, complete=complete)
     if problems:
         raise ConfigError(problems)
+
+
+# ---- the JSON schema, generated from the rules ----
+
+SCHEMA_FILE = "workflow/schemas/config.schema.yaml"  # relative to the repository root
+SCHEMA_DOC = (
+    "kat workflow configuration. Every key is documented here; kat.validation.validate_config checks the "
+    "same rules first (the Snakefile calls it before this schema) and reports every problem at once, each "
+    'as "key: value — what is allowed". Rules the schema cannot express are checked there only: tasks '
+    "need K >= 3 keepers, T >= 2 takers and K + T <= 16; target tasks must be larger than the source; "
+    "numbers must be finite; ne.max_species x ne.max_species_size must hold ne.pop_size; ne.novelty_k "
+    "must be below ne.pop_size (when a novelty variant runs); ne.weight_min < ne.weight_max; "
+    "ne.archive_add <= ne.archive_size; a td.block that is set must not exceed td.source_episodes or "
+    "td.target_episodes."
+)
+TASKS_DOC = "keepaway tasks of the baseline policies, written KvT (K >= 3 keepers, T >= 2 takers)"
+SECTION_DOCS = {
+    "study": "which cells the study runs",
+    "ne": "neuro-evolution settings, the fields of kat.ne.settings.NESettings (Table 4.4 defaults; every "
+          "key, its meaning and its source are listed in docs/fidelity.md); omitted keys take their defaults",
+    "td": "TD settings, the fields of kat.td.config.TDConfig (Table 5.4 defaults, and the run lengths); "
+          "omitted keys take their defaults",
+    "sim": "simulator parameters (kat.sim.SimParams); omitted keys take their defaults",
+    "baselines": "fixed keeper policies evaluated in every task",
+    "checkpoints": "how often long runs save a checkpoint they can resume from after an interruption "
+                   "(optional; a missing key takes its default)",
+}
+SEEDS_DOC = "runs per cell, as a count (seeds 0..n-1) or a list of distinct seeds; default 1"
+SEEDS_SCHEMA = {"oneOf": [{"type": "integer", "minimum": 1},
+                          {"type": "array", "minItems": 1, "uniqueItems": True,
+                           "items": {"type": "integer", "minimum": 0}}]}
+
+
+def _schema_entry(section: str, key: str, rule: Rule | ListRule | str) -> dict:
+    entry, doc = (dict(SEEDS_SCHEMA), SEEDS_DOC) if isinstance(rule, str) else (rule.schema(), rule.doc)
+    default = DEFAULTS.get(section, {}).get(key, _MISSING)
+    parts = [doc] if doc else []
+    if default is not _MISSING:
+        parts.append(f"default {show(default)}")
+    out = {"description": "; ".join(parts)} if parts else {}
+    out |= entry
+    if section == "checkpoints":
+        out["default"] = default  # Snakemake's validate fills these in
+    return out
+
+
+def json_schema() -> dict:
+    """The JSON schema of a workflow configuration, from the rules of every key (:data:`SECTIONS`, with
+    their descriptions) and the defaults (:data:`DEFAULTS`): workflow/schemas/config.schema.yaml."""
+    properties: dict[str, dict] = {"tasks": {"description": TASKS_DOC, **ListRule(TASK).schema()}}
+    for section, rules in SECTIONS.items():
+        properties[section] = {
+            "description": SECTION_DOCS[section],
+            "type": "object",
+            "additionalProperties": False,
+            **({"required": list(REQUIRED[section])} if section in REQUIRED else {}),
+            "properties": {key: _schema_entry(section, key, rule) for key, rule in rules.items()},
+        }
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "description": SCHEMA_DOC,
+            "type": "object", "additionalProperties": False, "required": list(REQUIRED_TOP),
+            "properties": properties}
+
+
+def schema_yaml() -> str:
+    """:func:`json_schema` as the YAML text of workflow/schemas/config.schema.yaml."""
+    import yaml
+
+    header = (f"# {SCHEMA_FILE}: generated from the rules in src/kat/validation.py; do not edit it,\n"
+              f"# edit the rules and run: python -m kat.validation > {SCHEMA_FILE}\n")
+    return header + yaml.safe_dump(json_schema(), sort_keys=False, allow_unicode=True, width=110)
+
+
+if __name__ == "__main__":
+    print(schema_yaml(), end="")

@@ -1,197 +1,524 @@
-$schema: "https://json-schema.org/draft/2020-12/schema"
-description: >-
-  kat workflow configuration. Every key is documented here; kat.validation.validate_config checks the
-  same rules first (the Snakefile calls it before this schema) and reports every problem at once, each
-  as "key: value — what is allowed". Rules the schema cannot express are checked there only: tasks need
-  K >= 3 keepers, T >= 2 takers and K + T <= 16; target tasks must be larger than the source; numbers
-  must be finite; ne.max_species x ne.max_species_size must hold ne.pop_size; ne.novelty_k must be below
-  ne.pop_size (when a novelty variant runs); ne.weight_min < ne.weight_max; ne.archive_add <=
-  ne.archive_size; a td.block that is set must not exceed td.source_episodes or td.target_episodes.
+# workflow/schemas/config.schema.yaml: generated from the rules in src/kat/validation.py; do not edit it,
+# edit the rules and run: python -m kat.validation > workflow/schemas/config.schema.yaml
+$schema: https://json-schema.org/draft/2020-12/schema
+description: 'kat workflow configuration. Every key is documented here; kat.validation.validate_config checks the
+  same rules first (the Snakefile calls it before this schema) and reports every problem at once, each as "key:
+  value — what is allowed". Rules the schema cannot express are checked there only: tasks need K >= 3 keepers, T
+  >= 2 takers and K + T <= 16; target tasks must be larger than the source; numbers must be finite; ne.max_species
+  x ne.max_species_size must hold ne.pop_size; ne.novelty_k must be below ne.pop_size (when a novelty variant runs);
+  ne.weight_min < ne.weight_max; ne.archive_add <= ne.archive_size; a td.block that is set must not exceed td.source_episodes
+  or td.target_episodes.'
 type: object
 additionalProperties: false
-required: [tasks, study, sim, baselines]
+required:
+- tasks
+- study
+- sim
+- baselines
 properties:
   tasks:
     description: keepaway tasks of the baseline policies, written KvT (K >= 3 keepers, T >= 2 takers)
     type: array
     minItems: 1
     uniqueItems: true
-    items: {type: string, pattern: "^[0-9]+v[0-9]+$"}
+    items:
+      type: string
+      pattern: ^[0-9]+v[0-9]+$
   study:
     description: which cells the study runs
     type: object
     additionalProperties: false
-    required: [target_tasks]
+    required:
+    - target_tasks
     properties:
       source_task:
         description: the source task (3v2 in the thesis); default 3v2
         type: string
-        pattern: "^[0-9]+v[0-9]+$"
+        pattern: ^[0-9]+v[0-9]+$
       target_tasks:
         description: target tasks; each larger than the source (at least its keepers and takers), not the source
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: string, pattern: "^[0-9]+v[0-9]+$"}
+        items:
+          type: string
+          pattern: ^[0-9]+v[0-9]+$
       seeds:
         description: runs per cell, as a count (seeds 0..n-1) or a list of distinct seeds; default 1
         oneOf:
-          - {type: integer, minimum: 1}
-          - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+        - type: integer
+          minimum: 1
+        - type: array
+          minItems: 1
+          uniqueItems: true
+          items:
+            type: integer
+            minimum: 0
       ne_methods:
         description: NE methods; default all; an empty list means a study without NE runs
         type: array
         minItems: 0
         uniqueItems: true
-        items: {enum: [neat, hyperneat]}
+        items:
+          enum:
+          - neat
+          - hyperneat
       ne_variants:
-        description: NE search variants; default all; an empty list means a study without NE runs
+        description: NE searches; default all; an empty list means a study without NE runs
         type: array
         minItems: 0
         uniqueItems: true
-        items: {enum: [os, ns, ons, gns, ogn]}
+        items:
+          enum:
+          - os
+          - ns
+          - ons
+          - gns
+          - ogn
       td_algorithms:
-        description: TD algorithms; default all; an empty list means a study without TD runs
+        description: TD learners; default all; an empty list means a study without TD runs
         type: array
         minItems: 0
         uniqueItems: true
-        items: {enum: [sarsa, q]}
+        items:
+          enum:
+          - sarsa
+          - q
   ne:
-    description: >-
-      neuro-evolution settings, the fields of kat.ne.settings.NESettings (Table 4.4 defaults; every key,
+    description: neuro-evolution settings, the fields of kat.ne.settings.NESettings (Table 4.4 defaults; every key,
       its meaning and its source are listed in docs/fidelity.md); omitted keys take their defaults
     type: object
     additionalProperties: false
     properties:
-      pop_size: {type: integer, minimum: 2, description: default 150}
-      trials: {type: integer, minimum: 1, description: default 30}
-      source_generations: {type: integer, minimum: 1, description: default 30}
-      target_generations: {type: integer, minimum: 1, description: default 100}
-      weight_mutate_rate: {type: number, minimum: 0, maximum: 1, description: default 0.05}
-      weight_mutate_power: {type: number, exclusiveMinimum: 0, description: default 0.5}
-      weight_replace_rate: {type: number, minimum: 0, maximum: 1, description: default 0.01}
-      weight_min: {type: number, description: default -5.0}
-      weight_max: {type: number, description: default 5.0}
-      bias_mutate_rate: {type: number, minimum: 0, maximum: 1, description: default 0.05}
-      conn_add_prob: {type: number, minimum: 0, maximum: 1, description: default 0.1}
-      node_add_prob: {type: number, minimum: 0, maximum: 1, description: default 0.05}
-      survival_threshold: {type: number, minimum: 0, maximum: 1, description: default 0.2}
-      elitism: {type: integer, minimum: 0, description: default 1}
-      compatibility_threshold: {type: number, exclusiveMinimum: 0, description: default 3.0}
-      compatibility_disjoint_coefficient: {type: number, minimum: 0, description: default 1.0}
-      compatibility_weight_coefficient: {type: number, minimum: 0, description: default 0.4}
-      max_species: {type: integer, minimum: 1, description: default 10}
-      max_species_size: {type: integer, minimum: 1, description: default 30}
-      threshold_step: {type: number, exclusiveMinimum: 0, description: default 0.3}
-      threshold_min: {type: number, exclusiveMinimum: 0, description: default 0.3}
-      max_stagnation: {type: integer, minimum: 1, description: default 15}
-      prune_after: {type: integer, minimum: 1, description: default 10}
-      prune_generations: {type: integer, minimum: 1, description: default 5}
-      prune_conn_delete_prob: {type: number, minimum: 0, maximum: 1, description: default 0.3}
-      prune_node_delete_prob: {type: number, minimum: 0, maximum: 1, description: default 0.1}
-      neat_inputs: {enum: [fixed13, full], description: "default 'fixed13'"}
+      pop_size:
+        description: default 150
+        type: integer
+        minimum: 2
+      trials:
+        description: default 30
+        type: integer
+        minimum: 1
+      source_generations:
+        description: default 30
+        type: integer
+        minimum: 1
+      target_generations:
+        description: default 100
+        type: integer
+        minimum: 1
+      weight_mutate_rate:
+        description: default 0.05
+        type: number
+        minimum: 0
+        maximum: 1
+      weight_mutate_power:
+        description: default 0.5
+        type: number
+        exclusiveMinimum: 0
+      weight_replace_rate:
+        description: default 0.01
+        type: number
+        minimum: 0
+        maximum: 1
+      weight_min:
+        description: default -5.0
+        type: number
+      weight_max:
+        description: default 5.0
+        type: number
+      bias_mutate_rate:
+        description: default 0.05
+        type: number
+        minimum: 0
+        maximum: 1
+      conn_add_prob:
+        description: default 0.1
+        type: number
+        minimum: 0
+        maximum: 1
+      node_add_prob:
+        description: default 0.05
+        type: number
+        minimum: 0
+        maximum: 1
+      survival_threshold:
+        description: default 0.2
+        type: number
+        minimum: 0
+        maximum: 1
+      elitism:
+        description: default 1
+        type: integer
+        minimum: 0
+      compatibility_threshold:
+        description: default 3.0
+        type: number
+        exclusiveMinimum: 0
+      compatibility_disjoint_coefficient:
+        description: default 1.0
+        type: number
+        minimum: 0
+      compatibility_weight_coefficient:
+        description: default 0.4
+        type: number
+        minimum: 0
+      max_species:
+        description: default 10
+        type: integer
+        minimum: 1
+      max_species_size:
+        description: default 30
+        type: integer
+        minimum: 1
+      threshold_step:
+        description: default 0.3
+        type: number
+        exclusiveMinimum: 0
+      threshold_min:
+        description: default 0.3
+        type: number
+        exclusiveMinimum: 0
+      max_stagnation:
+        description: default 15
+        type: integer
+        minimum: 1
+      prune_after:
+        description: default 10
+        type: integer
+        minimum: 1
+      prune_generations:
+        description: default 5
+        type: integer
+        minimum: 1
+      prune_conn_delete_prob:
+        description: default 0.3
+        type: number
+        minimum: 0
+        maximum: 1
+      prune_node_delete_prob:
+        description: default 0.1
+        type: number
+        minimum: 0
+        maximum: 1
+      neat_inputs:
+        description: default "fixed13"
+        enum:
+        - fixed13
+        - full
       neat_activation:
-        description: "default 'sigmoid'; the NEAT network's activation (kat.policies.activations.NAMES)"
-        enum: [sigmoid, tanh, sin, gauss, relu, identity, clamped, abs, thesis_identity, thesis_gauss,
-               bipolar_sigmoid, thesis_abs, sine]
-      novelty_k: {type: integer, minimum: 1, description: default 15}
-      archive_size: {type: integer, minimum: 1, description: default 1000}
-      archive_add: {type: integer, minimum: 0, description: default 10}
-      novelty_threshold: {type: number, exclusiveMinimum: 0, description: default 0.03}
-      rho: {type: number, minimum: 0, maximum: 1, description: default 0.6}
-      gns_c1: {type: number, minimum: 0, description: default 1.0}
-      gns_c2: {type: number, minimum: 0, description: default 1.0}
-      gns_c3: {type: number, minimum: 0, description: default 0.4}
-      passes_max: {type: number, exclusiveMinimum: 0, description: default 20.0}
-      normaliser_seconds: {type: number, exclusiveMinimum: 0, description: default 18.0}
+        description: the NEAT network's activation; default "sigmoid"
+        enum:
+        - sigmoid
+        - tanh
+        - sin
+        - gauss
+        - relu
+        - identity
+        - clamped
+        - abs
+        - thesis_identity
+        - thesis_gauss
+        - bipolar_sigmoid
+        - thesis_abs
+        - sine
+      novelty_k:
+        description: default 15
+        type: integer
+        minimum: 1
+      archive_size:
+        description: default 1000
+        type: integer
+        minimum: 1
+      archive_add:
+        description: default 10
+        type: integer
+        minimum: 0
+      novelty_threshold:
+        description: default 0.03
+        type: number
+        exclusiveMinimum: 0
+      rho:
+        description: default 0.6
+        type: number
+        minimum: 0
+        maximum: 1
+      gns_c1:
+        description: default 1.0
+        type: number
+        minimum: 0
+      gns_c2:
+        description: default 1.0
+        type: number
+        minimum: 0
+      gns_c3:
+        description: default 0.4
+        type: number
+        minimum: 0
+      passes_max:
+        description: default 20.0
+        type: number
+        exclusiveMinimum: 0
+      normaliser_seconds:
+        description: default 18.0
+        type: number
+        exclusiveMinimum: 0
   td:
-    description: >-
-      TD settings, the fields of kat.td.config.TDConfig (Table 5.4 defaults) plus source_episodes and
-      target_episodes; omitted keys take their defaults
+    description: TD settings, the fields of kat.td.config.TDConfig (Table 5.4 defaults, and the run lengths); omitted
+      keys take their defaults
     type: object
     additionalProperties: false
     properties:
-      algorithm: {enum: [sarsa, q], description: "default 'sarsa'"}
-      alpha: {type: number, exclusiveMinimum: 0, maximum: 1, description: default 0.125}
-      gamma: {type: number, minimum: 0, maximum: 1, description: default 0.85}
-      lam: {type: number, minimum: 0, maximum: 1, description: default 0.0}
-      epsilon: {type: [number, "null"], minimum: 0, maximum: 1, description: default null}
-      min_trace: {type: number, minimum: 0, exclusiveMaximum: 1, description: default 0.01}
-      terminal_reward: {enum: [elapsed, negated], description: "default 'elapsed'"}
-      n_tilings: {type: integer, minimum: 1, description: default 32}
-      distance_width: {type: number, exclusiveMinimum: 0, description: default 3.0}
-      angle_width: {type: number, exclusiveMinimum: 0, description: default 10.0}
-      centre_range: {type: number, exclusiveMinimum: 0, description: default 14.14}
-      pair_range: {type: number, exclusiveMinimum: 0, description: default 28.28}
-      angle_range: {type: number, exclusiveMinimum: 0, description: default 180.0}
-      block: {type: integer, minimum: 1, description: default 150}
-      norm_seconds: {type: number, exclusiveMinimum: 0, description: default 18.0}
-      source_episodes: {type: integer, minimum: 1, description: learning episodes in the source task; default 4500}
-      target_episodes: {type: integer, minimum: 1, description: learning episodes in a target task; default 15000}
+      algorithm:
+        description: default "sarsa"
+        enum:
+        - sarsa
+        - q
+      alpha:
+        description: default 0.125
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      gamma:
+        description: default 0.85
+        type: number
+        minimum: 0
+        maximum: 1
+      lam:
+        description: default 0.0
+        type: number
+        minimum: 0
+        maximum: 1
+      epsilon:
+        description: default null
+        type:
+        - number
+        - 'null'
+        minimum: 0
+        maximum: 1
+      min_trace:
+        description: default 0.01
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      terminal_reward:
+        description: default "elapsed"
+        enum:
+        - elapsed
+        - negated
+      n_tilings:
+        description: default 32
+        type: integer
+        minimum: 1
+      distance_width:
+        description: default 3.0
+        type: number
+        exclusiveMinimum: 0
+      angle_width:
+        description: default 10.0
+        type: number
+        exclusiveMinimum: 0
+      centre_range:
+        description: default 14.14
+        type: number
+        exclusiveMinimum: 0
+      pair_range:
+        description: default 28.28
+        type: number
+        exclusiveMinimum: 0
+      angle_range:
+        description: default 180.0
+        type: number
+        exclusiveMinimum: 0
+      block:
+        description: default 150
+        type: integer
+        minimum: 1
+      norm_seconds:
+        description: default 18.0
+        type: number
+        exclusiveMinimum: 0
+      source_episodes:
+        description: learning episodes in the source task; default 4500
+        type: integer
+        minimum: 1
+      target_episodes:
+        description: learning episodes in a target task; default 15000
+        type: integer
+        minimum: 1
   sim:
     description: simulator parameters (kat.sim.SimParams); omitted keys take their defaults
     type: object
     additionalProperties: false
     properties:
-      half_width: {type: number, exclusiveMinimum: 0, description: half the side of the square field (m); default 10.0}
-      player_speed_max: {type: number, minimum: 0, description: default 1.05}
-      player_accel_max: {type: number, minimum: 0, description: default 1.0}
-      player_decay: {type: number, minimum: 0, exclusiveMaximum: 1, description: default 0.4}
-      dash_power_rate: {type: number, minimum: 0, description: default 0.06}
-      player_size: {type: number, minimum: 0, description: default 0.3}
-      kickable_margin: {type: number, exclusiveMinimum: 0, description: default 0.7}
-      inertia_moment: {type: number, minimum: 0, description: default 5.0}
-      ball_size: {type: number, minimum: 0, description: default 0.085}
-      ball_decay: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: default 0.94}
-      ball_speed_max: {type: number, minimum: 0, description: default 3.0}
-      ball_accel_max: {type: number, minimum: 0, description: default 2.7}
-      kick_power_rate: {type: number, exclusiveMinimum: 0, description: default 0.027}
-      max_power: {type: number, exclusiveMinimum: 0, description: default 100.0}
-      ball_rand: {type: number, minimum: 0, description: ball movement noise; default 0.05}
-      kick_rand: {type: number, minimum: 0, description: kick noise; default 0.1}
-      player_rand: {type: number, minimum: 0, description: player movement noise (when player_noise); default 0.1}
-      player_noise: {type: boolean, description: apply player movement noise (thesis text; the released code did not); default true}
-      noise_shape: {enum: [square, disc], description: "movement noise uniform in the square (rcssserver) or the disc; default 'square'"}
-      turnover_cycles: {type: integer, minimum: 1, description: cycles of taker control that end an episode; default 4}
-      max_cycles: {type: integer, minimum: 1, description: episode cap (Table 4.4 iterations per trial); default 4500}
-      turn_threshold_deg: {type: number, minimum: 0, maximum: 180, description: default 10.0}
-      hold_tolerance: {type: number, minimum: 0, description: default 0.1}
-      getopen_radius: {type: number, minimum: 0, description: default 1.5}
-      cone_ratio: {type: number, minimum: 0, description: default 0.3}
-      hold_danger: {type: number, minimum: 0, description: default 5.0}
-      pass_end_speed: {type: number, minimum: 0, description: default 1.2}
-      pass_lead_cycles: {type: integer, minimum: 0, description: default 3}
-      mark_distance: {type: number, minimum: 0, description: default 4.0}
-      mark_skip: {type: number, minimum: 0, description: default 3.0}
-      horizon: {type: integer, minimum: 1, description: cycles of ball prediction for interception; default 32}
-      bev_values: {enum: [thesis, released], description: "bird's-eye-view painting values; default 'thesis'"}
+      half_width:
+        description: half the side of the square field (m); default 10.0
+        type: number
+        exclusiveMinimum: 0
+      player_speed_max:
+        description: default 1.05
+        type: number
+        minimum: 0
+      player_accel_max:
+        description: default 1.0
+        type: number
+        minimum: 0
+      player_decay:
+        description: default 0.4
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      dash_power_rate:
+        description: default 0.06
+        type: number
+        minimum: 0
+      player_size:
+        description: default 0.3
+        type: number
+        minimum: 0
+      kickable_margin:
+        description: default 0.7
+        type: number
+        exclusiveMinimum: 0
+      inertia_moment:
+        description: default 5.0
+        type: number
+        minimum: 0
+      ball_size:
+        description: default 0.085
+        type: number
+        minimum: 0
+      ball_decay:
+        description: default 0.94
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+      ball_speed_max:
+        description: default 3.0
+        type: number
+        minimum: 0
+      ball_accel_max:
+        description: default 2.7
+        type: number
+        minimum: 0
+      kick_power_rate:
+        description: default 0.027
+        type: number
+        exclusiveMinimum: 0
+      max_power:
+        description: default 100.0
+        type: number
+        exclusiveMinimum: 0
+      ball_rand:
+        description: ball movement noise; default 0.05
+        type: number
+        minimum: 0
+      kick_rand:
+        description: kick noise; default 0.1
+        type: number
+        minimum: 0
+      player_rand:
+        description: player movement noise (when player_noise); default 0.1
+        type: number
+        minimum: 0
+      player_noise:
+        description: apply player movement noise (thesis text; the released code did not); default true
+        type: boolean
+      noise_shape:
+        description: movement noise uniform in the square (rcssserver) or the disc; default "square"
+        enum:
+        - square
+        - disc
+      turnover_cycles:
+        description: cycles of taker control that end an episode; default 4
+        type: integer
+        minimum: 1
+      max_cycles:
+        description: episode cap (Table 4.4 iterations per trial); default 4500
+        type: integer
+        minimum: 1
+      turn_threshold_deg:
+        description: default 10.0
+        type: number
+        minimum: 0
+        maximum: 180
+      hold_tolerance:
+        description: default 0.1
+        type: number
+        minimum: 0
+      getopen_radius:
+        description: default 1.5
+        type: number
+        minimum: 0
+      cone_ratio:
+        description: default 0.3
+        type: number
+        minimum: 0
+      hold_danger:
+        description: default 5.0
+        type: number
+        minimum: 0
+      pass_end_speed:
+        description: default 1.2
+        type: number
+        minimum: 0
+      pass_lead_cycles:
+        description: default 3
+        type: integer
+        minimum: 0
+      mark_distance:
+        description: default 4.0
+        type: number
+        minimum: 0
+      mark_skip:
+        description: default 3.0
+        type: number
+        minimum: 0
+      horizon:
+        description: cycles of ball prediction for interception; default 32
+        type: integer
+        minimum: 1
+      bev_values:
+        description: bird's-eye-view painting values; default "thesis"
+        enum:
+        - thesis
+        - released
   baselines:
     description: fixed keeper policies evaluated in every task
     type: object
     additionalProperties: false
-    required: [policies, episodes, seed]
+    required:
+    - policies
+    - episodes
+    - seed
     properties:
       policies:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [hold, random, handcoded]}
-      episodes: {type: integer, minimum: 1}
-      seed: {type: integer, minimum: 0}
+        items:
+          enum:
+          - hold
+          - random
+          - handcoded
+      episodes:
+        type: integer
+        minimum: 1
+      seed:
+        type: integer
+        minimum: 0
   checkpoints:
-    description: >-
-      how often long runs save a checkpoint they can resume from after an interruption (optional; a
-      missing key takes its default)
+    description: how often long runs save a checkpoint they can resume from after an interruption (optional; a missing
+      key takes its default)
     type: object
     additionalProperties: false
     properties:
       ne_every:
-        description: generations between NE run checkpoints; 0 = never
+        description: generations between NE run checkpoints; 0 = never; default 5
         type: integer
         minimum: 0
         default: 5
       td_every:
-        description: episode blocks between TD run checkpoints; 0 = never
+        description: episode blocks between TD run checkpoints; 0 = never; default 10
         type: integer
         minimum: 0
         default: 10

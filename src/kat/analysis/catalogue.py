@@ -7,7 +7,7 @@ from pathlib import Path
 
 from kat.analysis import claims as claims_module
 from kat.analysis.data import StudyData
-from kat.analysis.labels import THESIS_TASKS, task_label, task_table_id
+from kat.analysis.labels import TARGET_TASKS, task_label, task_table_id
 from kat.analysis.measures import nonfinite_counts
 from kat.analysis.table import Table, table_stem, write_table, write_text
 from kat.analysis.tables_appendix import appendix_builders
@@ -42,7 +42,7 @@ def build_tables(data: StudyData, ids: list[str] | None = None) -> list[Table]:
 def table_ids(tasks) -> list[str]:
     """The ids :func:`build_tables` produces for a study of these target tasks (known before any run)."""
     tasks = sorted(
-        tasks, key=lambda t: (THESIS_TASKS.index(t) if t in THESIS_TASKS else len(THESIS_TASKS), t)
+        tasks, key=lambda t: (TARGET_TASKS.index(t) if t in TARGET_TASKS else len(TARGET_TASKS), t)
     )
     per_task = [("B", 1), ("B", 6), ("B", 11), ("B", 16), ("C", 1)]
     ids = list(CHAPTER_TABLES)
@@ -88,7 +88,7 @@ def describe_table(table_id: str) -> str:
     number = int(rest.split("-")[0])
     own_task = rest.split("-", 1)[1] if "-" in rest else None
     if prefix in ("B", "C"):
-        task = own_task or THESIS_TASKS[(number - 1) % 5]
+        task = own_task or TARGET_TASKS[(number - 1) % 5]
         if prefix == "C":
             return f"Mann-Whitney p-values of normalised complexity in {task_label(task)}, with transfer"
         measure = "efficiency" if number <= 10 else "task performance"
@@ -101,7 +101,7 @@ def describe_table(table_id: str) -> str:
     if number in (1, 12):
         measure = "task performance" if number == 1 else "efficiency"
         return f"Cohen's d of {measure} between variants, per method and task (with transfer)"
-    task = own_task or THESIS_TASKS[(number - 2) % 5]
+    task = own_task or TARGET_TASKS[(number - 2) % 5]
     measure = "task performance" if number <= 6 else "efficiency"
     return f"Cohen's d of {measure} in {task_label(task)}, with transfer (rows) against without (columns)"
 

@@ -8,14 +8,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from kat.layout import ALGORITHMS, METHODS, VARIANTS
 from kat.sim.task import Task
 
-METHODS = ("neat", "hyperneat")
-VARIANTS = ("os", "ns", "ons", "gns", "ogn")
 # Appendices B-D list variants in this order (N(NS), HN(NS), N(OS), ...; NS-OS, NS-ONS, ...).
 PAIRWISE_VARIANTS = ("ns", "os", "ons", "gns", "ogn")
-ALGORITHMS = ("sarsa", "q")
-TRANSFERS = ("bt", "nt")
+TRANSFERS = ("bt", "nt")  # the target-task transfers the analysis compares
 
 METHOD_LABEL = {"neat": "NEAT", "hyperneat": "HyperNEAT"}
 METHOD_SHORT = {"neat": "N", "hyperneat": "HN"}

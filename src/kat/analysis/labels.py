@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 from kat.analysis.data import ALGORITHM_LABEL, METHOD_LABEL, METHOD_SHORT, VARIANTS
-
-THESIS_TASKS = ("4v3", "5v3", "5v4", "6v4", "6v5")
+from kat.sim.task import TARGET_TASKS
 
 
 def task_label(task: str) -> str:
@@ -51,6 +50,6 @@ def labels_for(keys, combos: bool = False) -> dict[str, str]:
 def task_table_id(prefix: str, first: int, task: str) -> str:
     """The thesis's number for a per-task table (B.1 is 4vs3, B.2 5vs3, ...); a task the thesis did not
     run gets the first number's id with the task appended."""
-    if task in THESIS_TASKS:
-        return f"{prefix}.{first + THESIS_TASKS.index(task)}"
+    if task in TARGET_TASKS:
+        return f"{prefix}.{first + TARGET_TASKS.index(task)}"
     return f"{prefix}.{first}-{task}"

@@ -5,10 +5,12 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from kat.layout import METHODS, VARIANTS  # noqa: F401  (kat.ne.settings.METHODS, .VARIANTS)
+from kat.search.archive import DEFAULT_K, DEFAULT_MAX_ADDED, DEFAULT_MAX_SIZE, DEFAULT_THRESHOLD
+from kat.search.genotypic import C1, C2, C3
+from kat.search.scores import DEFAULT_RHO
 from kat.settings import from_mapping
 
-METHODS = ("neat", "hyperneat")
-VARIANTS = ("os", "ns", "ons", "gns", "ogn")
 NEAT_INPUTS = ("fixed13", "full")
 
 
@@ -49,75 +51,27 @@ class NESettings:
     neat_inputs: str = "fixed13"
     neat_activation: str = "sigmoid"
     # searches (§3.4, Table 4.4)
-    novelty_k: int = 15
-    archive_size: int = 1000
-    archive_add: int = 10
-    novelty_threshold: float = 0.03
-    rho: float = 0.6
-    gns_c1: float = 1.0
-    gns_c2: float = 1.0
-    gns_c3: float = 0.4
+    novelty_k: int = DEFAULT_K
+    archive_size: int = DEFAULT_MAX_SIZE
+    archive_add: int = DEFAULT_MAX_ADDED
+    novelty_threshold: float = DEFAULT_THRESHOLD
+    rho: float = DEFAULT_RHO
+    gns_c1: float = C1
+    gns_c2: float = C2
+    gns_c3: float = C3
     passes_max: float = 20.0
     # performance
     normaliser_seconds: float = 18.0
 
     def __post_init__(self) -> None:
-        positive = (
-            "pop_size",
-            "trials",
-            "source_generations",
-            "target_generations",
-            "max_species",
-            "max_species_size",
-            "novelty_k",
-            "archive_size",
-            "max_stagnation",
-            "prune_after",
-            "prune_generations",
-        )
-        for name in positive:
-            if int(getattr(self, name)) < 1:
-                raise ValueError(f"ne.{name} must be at least 1, got {getattr(self, name)!r}")
-        probabilities = (
-            "weight_mutate_rate",
-            "weight_replace_rate",
-            "bias_mutate_rate",
-            "conn_add_prob",
-            "node_add_prob",
-            "survival_threshold",
-            "rho",
-            "prune_conn_delete_prob",
-            "prune_node_delete_prob",
-        )
-        for name in probabilities:
-            if not 0.0 <= float(getattr(self, name)) <= 1.0:
-                raise ValueError(f"ne.{name} must lie in [0, 1], got {getattr(self, name)!r}")
-        if not self.weight_min < self.weight_max:
-            raise ValueError(
-                f"ne.weight_min ({self.weight_min}) must be below ne.weight_max ({self.weight_max})"
-            )
-        if self.pop_size < 2:
-            raise ValueError(f"ne.pop_size must be at least 2, got {self.pop_size}")
-        if self.max_species * self.max_species_size < self.pop_size:
-            raise ValueError(
-                f"ne.max_species x ne.max_species_size ({self.max_species} x {self.max_species_size}) cannot "
-                f"hold ne.pop_size {self.pop_size}"
-            )
-        if self.neat_inputs not in NEAT_INPUTS:
-            raise ValueError(f"ne.neat_inputs must be one of {NEAT_INPUTS}, got {self.neat_inputs!r}")
-        for name in (
-            "compatibility_threshold",
-            "threshold_step",
-            "threshold_min",
-            "novelty_threshold",
-            "normaliser_seconds",
-            "passes_max",
-            "weight_mutate_power",
-        ):
-            if not float(getattr(self, name)) > 0.0:
-                raise ValueError(f"ne.{name} must be positive, got {getattr(self, name)!r}")
-        if self.elitism < 0 or self.archive_add < 0:
-            raise ValueError("ne.elitism and ne.archive_add must be non-negative")
+        # the rules of every key are declared once, in kat.validation (which imports this module)
+        from kat.validation import ConfigError, check_section
+
+        # variants=(): which searches will run is not known here (novelty_k is checked against the
+        # population with the study's variants, by kat.validation.check_config)
+        problems = check_section("ne", self.to_dict(), variants=())
+        if problems:
+            raise ConfigError(problems, "ne settings")
 
     @classmethod
     def from_dict(cls, values: dict | None) -> NESettings:

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from kat.layout import VARIANTS
 from kat.search.archive import BEHAVIOUR_DISTANCES, NoveltyArchive
 from kat.search.genotypic import (
     C1,
@@ -19,7 +20,6 @@ from kat.search.genotypic import (
     pairwise_genotypic_distances,
 )
 
-VARIANTS = ("os", "ns", "ons", "gns", "ogn")
 # §3.4.2: "a novelty weight of 40%" (ONS) and §3.4.3 "a genotypic diversity weight of 40%" (OGN).
 DEFAULT_RHO = 0.6
 
@@ -81,7 +81,8 @@ def selection_scores(
     `NoveltyArchive`, updated in place (NS, ONS, GNS, OGN).
     OS: the objective. NS: novelty (eq. 3.11). GNS: sparseness (eq. 3.14).
     ONS / OGN: rho * normalised objective + (1 - rho) * normalised novelty / sparseness (eq. 3.12),
-    each normalised by population min-max unless fixed bounds are given.
+    each normalised by population min-max unless fixed bounds are given. ``rho`` in [0, 1] is a rule of
+    the ``ne`` settings (kat.validation), checked where the settings are made.
     """
     name = str(variant).lower()
     if name not in VARIANTS:
@@ -89,8 +90,6 @@ def selection_scores(
     fit = np.asarray(objective, dtype=np.float64)
     if fit.ndim != 1 or not np.all(np.isfinite(fit)):
         raise ValueError("objective must be a 1-D array of finite values")
-    if not 0.0 <= rho <= 1.0:
-        raise ValueError(f"rho must be in [0, 1], got {rho}")
     if name == "os":
         return fit.copy(), None
     if archive is None:

@@ -8,13 +8,13 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from kat.layout import ALGORITHMS
 from kat.settings import from_mapping
 from kat.sim.task import SOURCE_TASK, Task
 
 if TYPE_CHECKING:
     from kat.td.tiles import TileCoding
 
-ALGORITHMS = ("sarsa", "q")
 TERMINAL_REWARDS = ("elapsed", "negated")
 SOURCE_EPISODES = 4500  # §5.4: 30 generations x 150
 TARGET_EPISODES = 15000  # §5.3: 100 generations x 150
@@ -37,6 +37,8 @@ class TDConfig:
     intervals ``[0, centre_range]``, ``[0, pair_range]`` and ``[0, angle_range]``.
     ``block``: episodes per logged block (150); ``norm_seconds``: hold time of task performance 1.0
     (18 s, Table 5.4's "maximum episodic length", as in §4.5: 0.748 x 18 = 13.5 s).
+    ``source_episodes``, ``target_episodes``: a study's run lengths (4500 and 15000, §5.3-5.4); one run's
+    length is :attr:`kat.td.run.TDRunSpec.episodes`.
     """
 
     algorithm: str = "sarsa"
@@ -54,6 +56,9 @@ class TDConfig:
     angle_range: float = 180.0
     block: int = 150
     norm_seconds: float = 18.0
+    # the study's run lengths (as NESettings' generations): episodes in the source task and in a target
+    source_episodes: int = SOURCE_EPISODES
+    target_episodes: int = TARGET_EPISODES
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
