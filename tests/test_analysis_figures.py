@@ -72,7 +72,7 @@ def test_sparse_study_renders_the_figures_it_can(sparse, tmp_path):
 def test_every_figure_has_a_title_axis_labels_and_a_legend(study, request):
     data = request.getfixturevalue(study)
     for figure_id in figures.figure_ids(data):
-        assert figures.FIGURES[figure_id].builder(data) is not None, figure_id
+        assert figures.builder(figure_id)(data) is not None, figure_id
         fig = figures.draw(figure_id, data)
         assert fig._suptitle is not None and fig._suptitle.get_text().startswith(f"Figure {figure_id}:")
         assert fig.legends, figure_id
@@ -98,7 +98,7 @@ def test_predicted_files_follow_the_study_config():
 def test_missing_parts_of_a_study_give_no_ids_and_a_titled_note(tmp_path):
     td_only = synthetic_study(seeds=1, tasks=("4v3",), methods=(), blocks=2)
     assert figures.figure_ids(td_only) == ["5.1"]
-    assert figures.FIGURES["4.3"].builder(td_only) is None
+    assert figures.builder("4.3")(td_only) is None
     note = figures.draw("4.3", td_only)
     assert note._suptitle.get_text().startswith("Figure 4.3:")
     assert [p.name for p in figures.write_figures(td_only, tmp_path, ids=["E.2"])] == \

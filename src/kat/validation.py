@@ -7,307 +7,60 @@ It covers unknown keys (with a "did you mean" suggestion), wrong types (a string
 number is expected), out-of-range values and inconsistent combinations (a species cap that cannot hold
 the population, a target task smaller than the source, a TD block longer than a run, ...).
 
-The rules of every key are declared here once (:data:`SECTIONS`, one line per key: its rule and, where
-the name does not say it, what it means); the JSON schema ``workflow/schemas/config.schema.yaml`` is
-generated from them and the settings' defaults (:func:`json_schema`; ``python -m kat.validation``), and
-:class:`~kat.ne.settings.NESettings` checks itself with them. :func:`check_section` and
-:func:`check_setting` check one section or one ``--set KEY=VALUE`` override, for the command line
-(:mod:`kat.cli_types`).
+The rule of every key is declared once, one line per key (its rule and, where the name does not say
+it, what it means): the ``ne`` and ``td`` rules beside their dataclasses (``kat.ne.settings.NE_RULES``,
+``kat.td.config.TD_RULES``; NESettings checks itself with its rules), the other sections here;
+:data:`SECTIONS` gathers them. The JSON schema ``workflow/schemas/config.schema.yaml`` is generated from
+them and the settings' defaults (:func:`json_schema`; ``python -m kat.validation``). The rule machinery
+is :mod:`kat.rules`. :func:`check_section` and :func:`check_setting` check one section or one
+``--set KEY=VALUE`` override, for the command line (:mod:`kat.cli_types`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import difflib
-import json
-import math
-import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from typing import Any
 
 from kat.checkpoint import INTERVALS
-from kat.ne.settings import METHODS, NEAT_INPUTS, VARIANTS, NESettings
-from kat.policies.kinds import ACTIVATIONS, BASELINE_NAMES
+from kat.layout import ALGORITHMS, METHODS, VARIANTS
+from kat.ne.settings import NE_RULES, NESettings, ne_consistency
+from kat.policies.kinds import BASELINE_NAMES
+from kat.rules import (  # noqa: F401  (the rule machinery, re-exported: kat.validation.Rule, ...)
+    _MISSING,
+    BOOLEAN,
+    COUNT,
+    MAX_PLAYERS,
+    NON_NEGATIVE,
+    POSITIVE,
+    PROBABILITY,
+    TASK,
+    TASK_PATTERN,
+    ConfigError,
+    ListRule,
+    Problem,
+    Rule,
+    _check_value,
+    _fmt,
+    _is_int,
+    _repeated,
+    _task_size,
+    _unknown,
+    choice,
+    integer,
+    number,
+    show,
+    task_problem,
+)
 from kat.sim.params import BEV_VALUES, NOISE_SHAPES, SimParams
-from kat.sim.task import Task
-from kat.td.config import ALGORITHMS, TERMINAL_REWARDS, TDConfig
+from kat.td.config import TD_RULES, TDConfig, td_consistency
 
-TASK_PATTERN = re.compile(r"^[0-9]+v[0-9]+$")
-MAX_PLAYERS = 16  # as kat.sim.task.Task
-NOVELTY_VARIANTS = tuple(v for v in VARIANTS if v != "os")  # the searches that use k-nearest neighbours
 CHECKPOINT_DEFAULTS = INTERVALS
-
-
-class ConfigError(ValueError):
-    """An invalid configuration; ``problems`` lists every problem found."""
-
-    def __init__(self, problems: Iterable[Problem], what: str = "kat configuration") -> None:
-        self.problems = list(problems)
-        n = len(self.problems)
-        lines = [f"invalid {what}: {n} problem{'s' if n != 1 else ''}"]
-        lines += [f"  {p}" for p in self.problems]
-        super().__init__("\n".join(lines))
-
-
-_MISSING = object()
-
-
-def show(value: Any, limit: int = 80) -> str:
-    """A value as the user wrote it in YAML/JSON terms (null, true, "text", [1, 2]), shortened."""
-    if value is _MISSING:
-        return "(missing)"
-    try:
-        text = json.dumps(value, default=repr, ensure_ascii=False)
-    except (TypeError, ValueError):
-        text = repr(value)
-    return text if len(text) <= limit else text[: limit - 1] + "…"
-
-
-@dataclass(frozen=True)
-class Problem:
-    """One problem: the dotted key, the offending value and what is allowed."""
-
-    key: str
-    value: Any
-    allowed: str
-
-    def __str__(self) -> str:
-        return f"{self.key}: {show(self.value)} — {self.allowed}"
-
-
-# ---- rules of single values ----
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _fmt(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else str(x)
-
-
-@dataclass(frozen=True)
-class Rule:
-    """What one key accepts: ``kind`` integer, number, boolean, choice or task, with optional bounds
-    (``low_open``/``high_open``: exclusive), choices and null."""
-
-    kind: str
-    low: float | None = None
-    high: float | None = None
-    low_open: bool = False
-    high_open: bool = False
-    choices: tuple[str, ...] = ()
-    nullable: bool = False
-    doc: str = ""  # what the key means, for the schema (its default is added there)
-
-    def about(self, doc: str) -> Rule:
-        """This rule with a description of its key."""
-        return dataclasses.replace(self, doc=doc)
-
-    def allowed(self) -> str:
-        if self.kind == "boolean":
-            text = "true or false"
-        elif self.kind == "choice":
-            text = "one of " + ", ".join(self.choices)
-        elif self.kind == "task":
-            text = (f"a task KvT with K >= 3 keepers, T >= 2 takers and K + T <= {MAX_PLAYERS}, "
-                    "e.g. 3v2 or 6v5")
-        else:
-            what = "an integer" if self.kind == "integer" else "a number"
-            if self.low is not None and self.high is not None:
-                text = (f"{what} in {'(' if self.low_open else '['}{_fmt(self.low)}, "
-                        f"{_fmt(self.high)}{')' if self.high_open else ']'}")
-            elif self.low is not None:
-                text = f"{what} {'>' if self.low_open else '>='} {_fmt(self.low)}"
-            elif self.high is not None:
-                text = f"{what} {'<' if self.high_open else '<='} {_fmt(self.high)}"
-            else:
-                text = "a finite number" if self.kind == "number" else what
-        return f"null or {text}" if self.nullable else text
-
-    def accepts(self, value: Any) -> bool:
-        if value is None:
-            return self.nullable
-        if self.kind == "boolean":
-            return isinstance(value, bool)
-        if self.kind == "choice":
-            return isinstance(value, str) and value in self.choices
-        if self.kind == "task":
-            return task_problem(value) is None
-        if not (_is_int(value) if self.kind == "integer" else _is_number(value)):
-            return False
-        if self.low is not None and (value <= self.low if self.low_open else value < self.low):
-            return False
-        return not (self.high is not None and (value >= self.high if self.high_open else value > self.high))
-
-    def hint(self, value: Any) -> str:
-        """A remark for a near miss (a number YAML read as text, a float for an integer, ...)."""
-        numeric = self.kind in ("integer", "number")
-        if numeric and isinstance(value, str):
-            try:
-                float(value)
-            except ValueError:
-                return ""
-            if "e" in value.lower() and "." not in value:
-                return " (YAML reads 1e-3 as text: write 1.0e-3)"
-            return " (it is text: write it without quotes)"
-        if isinstance(value, float) and not math.isfinite(value):
-            return " (NaN and infinities are not allowed)"
-        if self.kind == "integer" and isinstance(value, float) and value.is_integer():
-            return f" (write {int(value)}, without the decimal point)"
-        if (numeric and isinstance(value, bool)) or (self.kind == "boolean" and _is_number(value)):
-            return " (booleans and numbers are not interchangeable)"
-        return ""
-
-    def schema(self) -> dict:
-        """The JSON-schema fragment of this rule (without the description)."""
-        if self.kind == "choice":
-            out: dict = {"enum": list(self.choices)}
-        elif self.kind == "task":
-            out = {"type": "string", "pattern": TASK_PATTERN.pattern}
-        else:
-            out = {"type": self.kind}
-            for bound, is_open, name in ((self.low, self.low_open, "Minimum"), (self.high, self.high_open,
-                                                                                "Maximum")):
-                if bound is not None:
-                    out["exclusive" + name if is_open else name.lower()] = bound
-        if self.nullable:
-            out["type"] = [out["type"], "null"]
-        return out
-
-
-def integer(low: float | None = None, high: float | None = None) -> Rule:
-    return Rule("integer", low, high)
-
-
-def number(low: float | None = None, high: float | None = None, *, low_open: bool = False,
-           high_open: bool = False, nullable: bool = False) -> Rule:
-    return Rule("number", low, high, low_open, high_open, nullable=nullable)
-
-
-def choice(names: Iterable[str]) -> Rule:
-    return Rule("choice", choices=tuple(names))
-
-
-PROBABILITY = number(0, 1)
-POSITIVE = number(0, low_open=True)
-NON_NEGATIVE = number(0)
-COUNT = integer(1)
-BOOLEAN = Rule("boolean")
-TASK = Rule("task")
-
-
-@dataclass(frozen=True)
-class ListRule:
-    """A list of values of one rule, at least ``min_items`` long, without repeats."""
-
-    item: Rule
-    min_items: int = 1
-    doc: str = ""
-
-    def about(self, doc: str) -> ListRule:
-        return dataclasses.replace(self, doc=doc)
-
-    def allowed(self) -> str:
-        items = self.item.allowed()
-        return f"a {'non-empty ' if self.min_items else ''}list of distinct values, each {items}"
-
-    def schema(self) -> dict:
-        return {"type": "array", "minItems": self.min_items, "uniqueItems": True, "items": self.item.schema()}
-
-
-def task_problem(value: Any) -> str | None:
-    """Why ``value`` is not a task name ("KvT", canonical), or None; kat.sim.task.Task decides."""
-    if not isinstance(value, str) or not TASK_PATTERN.match(value):
-        return "not of the form KvT"
-    keepers, takers = _task_size(value)
-    try:
-        Task(keepers, takers)
-    except ValueError as exc:
-        if keepers < 3:
-            return f"too few keepers: {keepers}"
-        if takers < 2:
-            return f"too few takers: {takers}"
-        if keepers + takers > MAX_PLAYERS:
-            return f"too many players: {keepers + takers}"
-        return str(exc)
-    return None
-
-
-def _task_size(name: str) -> tuple[int, int]:
-    keepers, takers = name.split("v")
-    return int(keepers), int(takers)
 
 
 # ---- the sections ----
 
 # Every key of every section; NE, TD and sim keys are the fields of their settings dataclasses.
-NE_RULES: dict[str, Rule] = {
-    "pop_size": integer(2),
-    "trials": COUNT,
-    "source_generations": COUNT,
-    "target_generations": COUNT,
-    "weight_mutate_rate": PROBABILITY,
-    "weight_mutate_power": POSITIVE,
-    "weight_replace_rate": PROBABILITY,
-    "weight_min": number(),
-    "weight_max": number(),
-    "bias_mutate_rate": PROBABILITY,
-    "conn_add_prob": PROBABILITY,
-    "node_add_prob": PROBABILITY,
-    "survival_threshold": PROBABILITY,
-    "elitism": integer(0),
-    "compatibility_threshold": POSITIVE,
-    "compatibility_disjoint_coefficient": NON_NEGATIVE,
-    "compatibility_weight_coefficient": NON_NEGATIVE,
-    "max_species": COUNT,
-    "max_species_size": COUNT,
-    "threshold_step": POSITIVE,
-    "threshold_min": POSITIVE,
-    "max_stagnation": COUNT,
-    "prune_after": COUNT,
-    "prune_generations": COUNT,
-    "prune_conn_delete_prob": PROBABILITY,
-    "prune_node_delete_prob": PROBABILITY,
-    "neat_inputs": choice(NEAT_INPUTS),
-    "neat_activation": choice(ACTIVATIONS).about("the NEAT network's activation"),
-    "novelty_k": COUNT,
-    "archive_size": COUNT,
-    "archive_add": integer(0),
-    "novelty_threshold": POSITIVE,
-    "rho": PROBABILITY,
-    "gns_c1": NON_NEGATIVE,
-    "gns_c2": NON_NEGATIVE,
-    "gns_c3": NON_NEGATIVE,
-    "passes_max": POSITIVE,
-    "normaliser_seconds": POSITIVE,
-}
-
-TD_RULES: dict[str, Rule] = {
-    "algorithm": choice(ALGORITHMS),
-    "alpha": number(0, 1, low_open=True),
-    "gamma": PROBABILITY,
-    "lam": PROBABILITY,
-    "epsilon": number(0, 1, nullable=True),
-    "min_trace": number(0, 1, high_open=True),
-    "terminal_reward": choice(TERMINAL_REWARDS),
-    "n_tilings": COUNT,
-    "distance_width": POSITIVE,
-    "angle_width": POSITIVE,
-    "centre_range": POSITIVE,
-    "pair_range": POSITIVE,
-    "angle_range": POSITIVE,
-    "block": COUNT,
-    "norm_seconds": POSITIVE,
-    "source_episodes": COUNT.about("learning episodes in the source task"),
-    "target_episodes": COUNT.about("learning episodes in a target task"),
-}
-
 SIM_RULES: dict[str, Rule] = {
     "half_width": POSITIVE.about("half the side of the square field (m)"),
     "player_speed_max": NON_NEGATIVE,
@@ -401,42 +154,6 @@ def _defaults() -> dict[str, dict]:
 DEFAULTS = _defaults()
 
 
-def _unknown(key: str, known: Iterable[str], where: str) -> str:
-    known = list(known)
-    close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
-    if close:
-        return f"unknown {where}; did you mean {close[0]}?"
-    return f"unknown {where}; known: {', '.join(known)}"
-
-
-def _check_value(path: str, value: Any, rule: Rule | ListRule) -> list[Problem]:
-    if isinstance(rule, Rule):
-        if rule.accepts(value):
-            return []
-        allowed = rule.allowed()
-        if rule.kind == "task" and isinstance(value, str) and TASK_PATTERN.match(value):
-            allowed += f" ({task_problem(value)})"
-        return [Problem(path, value, allowed + rule.hint(value))]
-    if not isinstance(value, list):
-        return [Problem(path, value, rule.allowed())]
-    if len(value) < rule.min_items:
-        return [Problem(path, value, rule.allowed())]
-    problems = [p for i, item in enumerate(value) for p in _check_value(f"{path}[{i}]", item, rule.item)]
-    repeated = _repeated(value)
-    if repeated:
-        problems.append(Problem(path, value, f"distinct values ({show(repeated[0])} is repeated)"))
-    return problems
-
-
-def _repeated(values: list) -> list:
-    seen, out = [], []
-    for v in values:
-        if v in seen and v not in out:
-            out.append(v)
-        seen.append(v)
-    return out
-
-
 def _check_seeds(path: str, seeds: Any) -> list[Problem]:
     if _is_int(seeds):
         return [] if seeds >= 1 else [Problem(path, seeds, SEEDS_ALLOWED)]
@@ -480,7 +197,7 @@ def check_section(section: str, values: Any, *, variants: Iterable[str] = VARIAN
             bad.add(key)
             problems += found
     merged = DEFAULTS.get(section, {}) | {k: v for k, v in values.items() if k in rules}
-    consistency = {"ne": _ne_consistency, "td": _td_consistency, "study": _study_consistency}.get(section)
+    consistency = {"ne": ne_consistency, "td": td_consistency, "study": _study_consistency}.get(section)
     if consistency is not None:
         problems += consistency(merged, bad, tuple(variants), values)
     return problems
@@ -488,46 +205,6 @@ def check_section(section: str, values: Any, *, variants: Iterable[str] = VARIAN
 
 def _allowed(rule: Rule | ListRule | str) -> str:
     return SEEDS_ALLOWED if isinstance(rule, str) else rule.allowed()
-
-
-def _ne_consistency(ne: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
-    problems = []
-    if not bad & {"max_species", "max_species_size", "pop_size"}:
-        cap = ne["max_species"] * ne["max_species_size"]
-        if cap < ne["pop_size"]:
-            problems.append(Problem(
-                "ne.max_species x ne.max_species_size", cap,
-                f"at least ne.pop_size ({ne['pop_size']}): {ne['max_species']} species of at most "
-                f"{ne['max_species_size']} genomes cannot hold the population",
-            ))
-    uses_novelty = bool(set(variants) & set(NOVELTY_VARIANTS))
-    if not bad & {"novelty_k", "pop_size"} and uses_novelty and ne["novelty_k"] >= ne["pop_size"]:
-        problems.append(Problem(
-            "ne.novelty_k", ne["novelty_k"],
-            f"an integer in [1, {ne['pop_size'] - 1}], below ne.pop_size ({ne['pop_size']}): the k "
-            "nearest neighbours are among the other genomes (and the archive)",
-        ))
-    if not bad & {"weight_min", "weight_max"} and not ne["weight_min"] < ne["weight_max"]:
-        problems.append(Problem("ne.weight_min", ne["weight_min"],
-                                f"a number below ne.weight_max ({_fmt(ne['weight_max'])})"))
-    if not bad & {"archive_add", "archive_size"} and ne["archive_add"] > ne["archive_size"]:
-        problems.append(Problem("ne.archive_add", ne["archive_add"],
-                                f"an integer in [0, {ne['archive_size']}], at most ne.archive_size"))
-    return problems
-
-
-def _td_consistency(td: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
-    # Only a block the configuration sets is checked: the default (150, the thesis's) with short runs
-    # logs one partial block, which run_td handles; a block set longer than a run is a mistake.
-    if "block" not in given or bad & {"block", "source_episodes", "target_episodes"}:
-        return []
-    shortest = min(td["source_episodes"], td["target_episodes"])
-    if td["block"] > shortest:
-        return [Problem("td.block", td["block"],
-                        f"an integer in [1, {shortest}]: a block cannot be longer than a run "
-                        f"(td.source_episodes {td['source_episodes']}, "
-                        f"td.target_episodes {td['target_episodes']})")]
-    return []
 
 
 def _study_consistency(study: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:

@@ -7,10 +7,10 @@ from pathlib import Path
 
 from kat.analysis import claims as claims_module
 from kat.analysis.data import StudyData
-from kat.analysis.labels import TARGET_TASKS, task_label, task_table_id
+from kat.analysis.labels import TARGET_TASKS
 from kat.analysis.measures import nonfinite_counts
 from kat.analysis.table import Table, table_stem, write_table, write_text
-from kat.analysis.tables_appendix import appendix_builders
+from kat.analysis.tables_appendix import APPENDIX, appendix_builders, appendix_family
 from kat.analysis.tables_chapters import CHAPTER_TABLES
 from kat.analysis.thesis import load_thesis_tables, thesis_table
 
@@ -18,7 +18,7 @@ from kat.analysis.thesis import load_thesis_tables, thesis_table
 def table_builders(data: StudyData) -> dict[str, Callable[[], Table]]:
     """Table id -> builder of A.1, 4.5-4.9, 5.5, 5.6, B.1-B.20, C.1-C.5, D.1-D.12 (per-task ones for the
     tasks present), so one table can be rebuilt alone."""
-    chapters = {table_id: (lambda build=build: build(data)) for table_id, build in CHAPTER_TABLES.items()}
+    chapters = {table_id: (lambda build=spec.build: build(data)) for table_id, spec in CHAPTER_TABLES.items()}
     return {**chapters, **appendix_builders(data)}
 
 
@@ -44,15 +44,7 @@ def table_ids(tasks) -> list[str]:
     tasks = sorted(
         tasks, key=lambda t: (TARGET_TASKS.index(t) if t in TARGET_TASKS else len(TARGET_TASKS), t)
     )
-    per_task = [("B", 1), ("B", 6), ("B", 11), ("B", 16), ("C", 1)]
-    ids = list(CHAPTER_TABLES)
-    for prefix, first in per_task:
-        ids += [task_table_id(prefix, first, t) for t in tasks]
-    ids.append("D.1")
-    ids += [task_table_id("D", 2, t) for t in tasks]
-    ids += [task_table_id("D", 7, t) for t in tasks]
-    ids.append("D.12")
-    return ids
+    return [*CHAPTER_TABLES, *(table_id for family in APPENDIX for table_id in family.ids(tasks))]
 
 
 TABLE_SUFFIXES = (".csv", ".md", "_vs_thesis.csv", "_vs_thesis.md")
@@ -67,43 +59,12 @@ def table_files(table_id: str) -> list[str]:
     return [table_stem(table_id) + suffix for suffix in TABLE_SUFFIXES]
 
 
-CHAPTER_DESCRIPTIONS = {
-    "A.1": "Normalised task performance (mean ± sd over runs) of every method x variant, with and without "
-    "transfer",
-    "4.5": "Behaviour-transfer performance gain (eq. 4.2) per method x variant and task",
-    "4.6": "Search efficiency: generations to the task-performance threshold, with and without transfer",
-    "4.7": "Generations to each performance level and the champion's normalised CPPN complexity",
-    "4.8": "Normalised complexity of HyperNEAT's best final genomes (with transfer)",
-    "4.9": "Mean minimum and maximum normalised complexity of HyperNEAT's final populations",
-    "5.5": "TD efficiency: episode blocks to the threshold, SARSA(λ) and Q(λ), with and without transfer",
-    "5.6": "TD jump-start benefit of transfer (eq. 5.4)",
-}
-
-
 def describe_table(table_id: str) -> str:
     """A one-line description of a table from its id alone (for report captions before any data exist)."""
-    if table_id in CHAPTER_DESCRIPTIONS:
-        return CHAPTER_DESCRIPTIONS[table_id]
-    prefix, rest = table_id.split(".", 1)
-    number = int(rest.split("-")[0])
-    own_task = rest.split("-", 1)[1] if "-" in rest else None
-    if prefix in ("B", "C"):
-        task = own_task or TARGET_TASKS[(number - 1) % 5]
-        if prefix == "C":
-            return f"Mann-Whitney p-values of normalised complexity in {task_label(task)}, with transfer"
-        measure = "efficiency" if number <= 10 else "task performance"
-        pairing = (
-            "between the method x variant combinations, with transfer"
-            if (number - 1) % 10 < 5
-            else "with transfer (rows) against without (columns)"
-        )
-        return f"Mann-Whitney p-values of {measure} in {task_label(task)}, {pairing}"
-    if number in (1, 12):
-        measure = "task performance" if number == 1 else "efficiency"
-        return f"Cohen's d of {measure} between variants, per method and task (with transfer)"
-    task = own_task or TARGET_TASKS[(number - 2) % 5]
-    measure = "task performance" if number <= 6 else "efficiency"
-    return f"Cohen's d of {measure} in {task_label(task)}, with transfer (rows) against without (columns)"
+    if table_id in CHAPTER_TABLES:
+        return CHAPTER_TABLES[table_id].description
+    family, task = appendix_family(table_id)
+    return family.describe(task)
 
 
 def write_table_files(data: StudyData, table_id: str, out_dir: str | Path) -> list[Path]:

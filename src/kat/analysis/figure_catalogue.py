@@ -6,14 +6,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from functools import partial
-from typing import TYPE_CHECKING
 
 from kat.analysis.data import METHOD_LABEL, METHODS, VARIANT_LABEL, StudyData
 from kat.sim.task import Task
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 FORMATS = ("png", "svg")
 
@@ -41,9 +36,9 @@ class Scope:
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """One figure: its thesis id, title and caption, how to draw it (``drawn_by``, the function of
-    :mod:`kat.analysis.figures` and its options; :attr:`builder` gives None when the data hold nothing
-    for it) and which studies can produce it (``needs(scope)``)."""
+    """One figure: its thesis id, title and caption, how to draw it (``drawn_by``: the name of a
+    function of :mod:`kat.analysis.figures` and its options, see :func:`kat.analysis.figures.builder`)
+    and which studies can produce it (``needs(scope)``)."""
 
     id: str
     title: str
@@ -51,13 +46,6 @@ class FigureSpec:
     drawn_by: tuple[str, tuple] = field(repr=False)
     needs: Callable[[Scope], bool] = field(repr=False)
 
-    @property
-    def builder(self) -> Callable[[StudyData], Figure | None]:
-        """``builder(data)``: the figure drawn from ``data`` (loads the plotting code)."""
-        from kat.analysis import figures
-
-        function, options = self.drawn_by
-        return partial(getattr(figures, function), **dict(options))
 
 
 def _ne(method: str) -> Callable[[Scope], bool]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import matplotlib
@@ -567,12 +568,19 @@ def _placeholder() -> Figure:
     return fig
 
 
+def builder(figure_id: str) -> Callable[[StudyData], Figure | None]:
+    """``builder(data)``: figure ``figure_id`` drawn from ``data`` (None when the data hold nothing for
+    it), untitled: the drawing function the registry names, with its options."""
+    function, options = FIGURES[figure_id].drawn_by
+    return partial(globals()[function], **dict(options))
+
+
 def draw(figure_id: str, data: StudyData) -> Figure:
     """Figure ``figure_id`` (e.g. ``"4.3"``) drawn from ``data``, titled; a titled note when the data hold
     nothing for it."""
     spec = FIGURES[figure_id]
     with matplotlib.rc_context(STYLE):
-        fig = spec.builder(data) or _placeholder()
+        fig = builder(figure_id)(data) or _placeholder()
         fig.suptitle(f"Figure {spec.id}: {spec.title}", fontsize=11)
     return fig
 

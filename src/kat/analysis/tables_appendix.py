@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import pandas as pd
 
 from kat.analysis import measures
 from kat.analysis.data import PAIRWISE_VARIANTS, StudyData, ordered
-from kat.analysis.labels import combo_key, labels_for, task_label, task_table_id
+from kat.analysis.labels import TARGET_TASKS, combo_key, labels_for, task_label, task_table_id
 from kat.analysis.stats import compare
 from kat.analysis.table import Table
 
@@ -154,9 +155,76 @@ def _transfer_d_table(data: StudyData, samples: Samples, measure: str, task: str
     )
 
 
+@dataclass(frozen=True)
+class AppendixTables:
+    """One family of appendix tables, numbered from ``prefix.first``: ``kind`` ``p`` (Mann-Whitney
+    p-values between the method x variant combinations, or with transfer against without when
+    ``cross``) and ``d`` (Cohen's d, with transfer against without) have one table per target task;
+    ``pairs`` (Cohen's d between variants, per method and task) is one table."""
+
+    prefix: str
+    first: int
+    kind: str
+    measure: str
+    cross: bool = False
+
+    def ids(self, tasks) -> list[str]:
+        """The table ids of this family for the target tasks ``tasks`` (in that order)."""
+        if self.kind == "pairs":
+            return [f"{self.prefix}.{self.first}"]
+        return [task_table_id(self.prefix, self.first, t) for t in tasks]
+
+    def holds(self, prefix: str, number: int) -> bool:
+        span = 1 if self.kind == "pairs" else len(TARGET_TASKS)
+        return prefix == self.prefix and self.first <= number < self.first + span
+
+    def describe(self, task: str | None) -> str:
+        """A one-line description of the family's table of ``task`` (None: the family's own)."""
+        measure = MEASURE_NAMES[self.measure]
+        if self.kind == "pairs":
+            return f"Cohen's d of {measure} between variants, per method and task (with transfer)"
+        where = task_label(task)
+        if self.kind == "d":
+            return f"Cohen's d of {measure} in {where}, with transfer (rows) against without (columns)"
+        if self.measure == "complexity":
+            return f"Mann-Whitney p-values of {measure} in {where}, with transfer"
+        pairing = ("with transfer (rows) against without (columns)" if self.cross
+                   else "between the method x variant combinations, with transfer")
+        return f"Mann-Whitney p-values of {measure} in {where}, {pairing}"
+
+
+MEASURE_NAMES = {"efficiency": "efficiency", "performance": "task performance",
+                 "complexity": "normalised complexity"}
+# Appendices B, C and D in the thesis's order: the registry of every appendix table.
+APPENDIX = (
+    AppendixTables("B", 1, "p", "efficiency"),
+    AppendixTables("B", 6, "p", "efficiency", cross=True),
+    AppendixTables("B", 11, "p", "performance"),
+    AppendixTables("B", 16, "p", "performance", cross=True),
+    AppendixTables("C", 1, "p", "complexity"),
+    AppendixTables("D", 1, "pairs", "performance"),
+    AppendixTables("D", 2, "d", "performance"),
+    AppendixTables("D", 7, "d", "efficiency"),
+    AppendixTables("D", 12, "pairs", "efficiency"),
+)
+
+
+def appendix_family(table_id: str) -> tuple[AppendixTables, str | None]:
+    """The family of an appendix table id and its task (``B.7`` -> (B.6-B.10, 5v3); ``B.6-7v5`` ->
+    (B.6-B.10, 7v5); ``D.1`` -> (D.1, None))."""
+    prefix, rest = table_id.split(".", 1)
+    number, _, own_task = rest.partition("-")
+    for family in APPENDIX:
+        if family.holds(prefix, int(number)):
+            if family.kind == "pairs":
+                return family, None
+            return family, own_task or TARGET_TASKS[int(number) - family.first]
+    raise KeyError(f"no appendix table {table_id}")
+
+
 def appendix_builders(data: StudyData) -> dict[str, Callable[[], Table]]:
-    """Table id -> builder for B.1-B.20, C.1-C.5, D.1-D.12 (per-task tables for the tasks present);
-    each measure's samples are computed once, on first use."""
+    """Table id -> builder for B.1-B.20, C.1-C.5, D.1-D.12 (:data:`APPENDIX`; per-task tables for the
+    tasks present); each measure's samples are computed once, on first use."""
     cache: dict[str, Samples] = {}
 
     def samples(measure: str) -> Samples:
@@ -164,37 +232,23 @@ def appendix_builders(data: StudyData) -> dict[str, Callable[[], Table]]:
             cache[measure] = measure_samples(data, measure)
         return cache[measure]
 
-    def p_table(measure: str, prefix: str, first: int, cross: bool):
-        return {
-            task_table_id(prefix, first, t): (
-                lambda t=t: _p_table(
-                    data, samples(measure), measure, t, cross, task_table_id(prefix, first, t)
-                )
-            )
-            for t in data.tasks
-        }
+    def builder(family: AppendixTables, table_id: str, task: str | None) -> Callable[[], Table]:
+        def build() -> Table:
+            found = samples(family.measure)
+            if family.kind == "p":
+                return _p_table(data, found, family.measure, task, family.cross, table_id)
+            if family.kind == "d":
+                return _transfer_d_table(data, found, family.measure, task, table_id)
+            return _pairs_table(data, found, family.measure, table_id)
 
-    def d_table(measure: str, first: int):
-        return {
-            task_table_id("D", first, t): (
-                lambda t=t: _transfer_d_table(
-                    data, samples(measure), measure, t, task_table_id("D", first, t)
-                )
-            )
-            for t in data.tasks
-        }
+        return build
 
-    return {
-        **p_table("efficiency", "B", 1, False),
-        **p_table("efficiency", "B", 6, True),
-        **p_table("performance", "B", 11, False),
-        **p_table("performance", "B", 16, True),
-        **p_table("complexity", "C", 1, False),
-        "D.1": lambda: _pairs_table(data, samples("performance"), "performance", "D.1"),
-        **d_table("performance", 2),
-        **d_table("efficiency", 7),
-        "D.12": lambda: _pairs_table(data, samples("efficiency"), "efficiency", "D.12"),
-    }
+    builders = {}
+    for family in APPENDIX:
+        tasks = [None] if family.kind == "pairs" else list(data.tasks)
+        for table_id, task in zip(family.ids(data.tasks), tasks, strict=True):
+            builders[table_id] = builder(family, table_id, task)
+    return builders
 
 
 def appendix_tables(data: StudyData) -> list[Table]:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -310,13 +312,27 @@ def table_5_6(data: StudyData) -> Table:
     )
 
 
+class ChapterTable(NamedTuple):
+    """A chapter table: how to build it from the data, and what it shows (before any data exist)."""
+
+    build: Callable[[StudyData], Table]
+    description: str
+
+
+# The registry of chapters 4-5's tables (and A.1), in the thesis's order.
 CHAPTER_TABLES = {
-    "A.1": table_a1,
-    "4.5": table_4_5,
-    "4.6": table_4_6,
-    "4.7": table_4_7,
-    "4.8": table_4_8,
-    "4.9": table_4_9,
-    "5.5": table_5_5,
-    "5.6": table_5_6,
+    "A.1": ChapterTable(table_a1, "Normalised task performance (mean ± sd over runs) of every method x "
+                        "variant, with and without transfer"),
+    "4.5": ChapterTable(table_4_5, "Behaviour-transfer performance gain (eq. 4.2) per method x variant and "
+                        "task"),
+    "4.6": ChapterTable(table_4_6, "Search efficiency: generations to the task-performance threshold, with "
+                        "and without transfer"),
+    "4.7": ChapterTable(table_4_7, "Generations to each performance level and the champion's normalised CPPN "
+                        "complexity"),
+    "4.8": ChapterTable(table_4_8, "Normalised complexity of HyperNEAT's best final genomes (with transfer)"),
+    "4.9": ChapterTable(table_4_9, "Mean minimum and maximum normalised complexity of HyperNEAT's final "
+                        "populations"),
+    "5.5": ChapterTable(table_5_5, "TD efficiency: episode blocks to the threshold, SARSA(λ) and Q(λ), with "
+                        "and without transfer"),
+    "5.6": ChapterTable(table_5_6, "TD jump-start benefit of transfer (eq. 5.4)"),
 }

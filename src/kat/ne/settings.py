@@ -3,15 +3,103 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from kat.layout import METHODS, VARIANTS  # noqa: F401  (kat.ne.settings.METHODS, .VARIANTS)
+from kat.policies.kinds import ACTIVATIONS
+from kat.rules import (
+    COUNT,
+    NON_NEGATIVE,
+    POSITIVE,
+    PROBABILITY,
+    ConfigError,
+    Problem,
+    Rule,
+    _fmt,
+    check_values,
+    choice,
+    integer,
+    number,
+)
 from kat.search.archive import DEFAULT_K, DEFAULT_MAX_ADDED, DEFAULT_MAX_SIZE, DEFAULT_THRESHOLD
 from kat.search.genotypic import C1, C2, C3
 from kat.search.scores import DEFAULT_RHO
 from kat.settings import from_mapping
 
 NEAT_INPUTS = ("fixed13", "full")
+
+NOVELTY_VARIANTS = tuple(v for v in VARIANTS if v != "os")  # the searches that use k-nearest neighbours
+
+# The rule of every ne key (one line per key; kat.validation's schema and checks use them).
+NE_RULES: dict[str, Rule] = {
+    "pop_size": integer(2),
+    "trials": COUNT,
+    "source_generations": COUNT,
+    "target_generations": COUNT,
+    "weight_mutate_rate": PROBABILITY,
+    "weight_mutate_power": POSITIVE,
+    "weight_replace_rate": PROBABILITY,
+    "weight_min": number(),
+    "weight_max": number(),
+    "bias_mutate_rate": PROBABILITY,
+    "conn_add_prob": PROBABILITY,
+    "node_add_prob": PROBABILITY,
+    "survival_threshold": PROBABILITY,
+    "elitism": integer(0),
+    "compatibility_threshold": POSITIVE,
+    "compatibility_disjoint_coefficient": NON_NEGATIVE,
+    "compatibility_weight_coefficient": NON_NEGATIVE,
+    "max_species": COUNT,
+    "max_species_size": COUNT,
+    "threshold_step": POSITIVE,
+    "threshold_min": POSITIVE,
+    "max_stagnation": COUNT,
+    "prune_after": COUNT,
+    "prune_generations": COUNT,
+    "prune_conn_delete_prob": PROBABILITY,
+    "prune_node_delete_prob": PROBABILITY,
+    "neat_inputs": choice(NEAT_INPUTS),
+    "neat_activation": choice(ACTIVATIONS).about("the NEAT network's activation"),
+    "novelty_k": COUNT,
+    "archive_size": COUNT,
+    "archive_add": integer(0),
+    "novelty_threshold": POSITIVE,
+    "rho": PROBABILITY,
+    "gns_c1": NON_NEGATIVE,
+    "gns_c2": NON_NEGATIVE,
+    "gns_c3": NON_NEGATIVE,
+    "passes_max": POSITIVE,
+    "normaliser_seconds": POSITIVE,
+}
+
+
+def ne_consistency(ne: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
+    """The rules between ne keys (``bad``: keys already refused; ``variants``: the searches that will
+    run, for novelty_k)."""
+    problems = []
+    if not bad & {"max_species", "max_species_size", "pop_size"}:
+        cap = ne["max_species"] * ne["max_species_size"]
+        if cap < ne["pop_size"]:
+            problems.append(Problem(
+                "ne.max_species x ne.max_species_size", cap,
+                f"at least ne.pop_size ({ne['pop_size']}): {ne['max_species']} species of at most "
+                f"{ne['max_species_size']} genomes cannot hold the population",
+            ))
+    uses_novelty = bool(set(variants) & set(NOVELTY_VARIANTS))
+    if not bad & {"novelty_k", "pop_size"} and uses_novelty and ne["novelty_k"] >= ne["pop_size"]:
+        problems.append(Problem(
+            "ne.novelty_k", ne["novelty_k"],
+            f"an integer in [1, {ne['pop_size'] - 1}], below ne.pop_size ({ne['pop_size']}): the k "
+            "nearest neighbours are among the other genomes (and the archive)",
+        ))
+    if not bad & {"weight_min", "weight_max"} and not ne["weight_min"] < ne["weight_max"]:
+        problems.append(Problem("ne.weight_min", ne["weight_min"],
+                                f"a number below ne.weight_max ({_fmt(ne['weight_max'])})"))
+    if not bad & {"archive_add", "archive_size"} and ne["archive_add"] > ne["archive_size"]:
+        problems.append(Problem("ne.archive_add", ne["archive_add"],
+                                f"an integer in [0, {ne['archive_size']}], at most ne.archive_size"))
+    return problems
 
 
 @dataclass(frozen=True)
@@ -64,12 +152,11 @@ class NESettings:
     normaliser_seconds: float = 18.0
 
     def __post_init__(self) -> None:
-        # the rules of every key are declared once, in kat.validation (which imports this module)
-        from kat.validation import ConfigError, check_section
-
+        values = self.to_dict()
+        problems, bad = check_values("ne", NE_RULES, values)
         # variants=(): which searches will run is not known here (novelty_k is checked against the
         # population with the study's variants, by kat.validation.check_config)
-        problems = check_section("ne", self.to_dict(), variants=())
+        problems += ne_consistency(values, bad, (), values)
         if problems:
             raise ConfigError(problems, "ne settings")
 

@@ -5,10 +5,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from kat.layout import ALGORITHMS
+from kat.rules import (
+    COUNT,
+    POSITIVE,
+    PROBABILITY,
+    Problem,
+    Rule,
+    choice,
+    number,
+)
 from kat.settings import from_mapping
 from kat.sim.task import SOURCE_TASK, Task
 
@@ -18,6 +28,43 @@ if TYPE_CHECKING:
 TERMINAL_REWARDS = ("elapsed", "negated")
 SOURCE_EPISODES = 4500  # §5.4: 30 generations x 150
 TARGET_EPISODES = 15000  # §5.3: 100 generations x 150
+
+
+# The rule of every td key (one line per key; kat.validation's schema and checks use them).
+TD_RULES: dict[str, Rule] = {
+    "algorithm": choice(ALGORITHMS),
+    "alpha": number(0, 1, low_open=True),
+    "gamma": PROBABILITY,
+    "lam": PROBABILITY,
+    "epsilon": number(0, 1, nullable=True),
+    "min_trace": number(0, 1, high_open=True),
+    "terminal_reward": choice(TERMINAL_REWARDS),
+    "n_tilings": COUNT,
+    "distance_width": POSITIVE,
+    "angle_width": POSITIVE,
+    "centre_range": POSITIVE,
+    "pair_range": POSITIVE,
+    "angle_range": POSITIVE,
+    "block": COUNT,
+    "norm_seconds": POSITIVE,
+    "source_episodes": COUNT.about("learning episodes in the source task"),
+    "target_episodes": COUNT.about("learning episodes in a target task"),
+}
+
+
+def td_consistency(td: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
+    """The rules between td keys (``bad``: keys already refused; ``given``: the keys a configuration set)."""
+    # Only a block the configuration sets is checked: the default (150, the thesis's) with short runs
+    # logs one partial block, which run_td handles; a block set longer than a run is a mistake.
+    if "block" not in given or bad & {"block", "source_episodes", "target_episodes"}:
+        return []
+    shortest = min(td["source_episodes"], td["target_episodes"])
+    if td["block"] > shortest:
+        return [Problem("td.block", td["block"],
+                        f"an integer in [1, {shortest}]: a block cannot be longer than a run "
+                        f"(td.source_episodes {td['source_episodes']}, "
+                        f"td.target_episodes {td['target_episodes']})")]
+    return []
 
 
 @dataclass(frozen=True)
