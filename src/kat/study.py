@@ -58,30 +58,15 @@ class Study:
         # ConfigError (a ValueError) listing every problem: key, value, allowed (the Snakefile checks the
         # whole configuration; a study needs only its study section)
         validate_config(config, complete=False)
+        # (so what follows only reads: every rule of these keys is checked there)
         study = dict(config.get("study") or {})
         source = Task.parse(study.get("source_task", "3v2"))
         targets = tuple(Task.parse(t).name for t in study.get("target_tasks", []))
-        for t in targets:
-            task = Task.parse(t)
-            if task.keepers < source.keepers or task.takers < source.takers:
-                raise ValueError(f"study.target_tasks: cannot transfer from {source.name} to the smaller {t}")
         seeds = study.get("seeds", 1)
         seeds = tuple(range(seeds)) if isinstance(seeds, int) else tuple(int(s) for s in seeds)
-        if not seeds or min(seeds) < 0 or len(set(seeds)) != len(seeds):
-            raise ValueError(
-                f"study.seeds must be a positive count or distinct non-negative seeds, got {seeds}"
-            )
         methods = tuple(study.get("ne_methods", METHODS))
         variants = tuple(study.get("ne_variants", VARIANTS))
         algorithms = tuple(study.get("td_algorithms", ALGORITHMS))
-        for name, values, allowed in (
-            ("ne_methods", methods, METHODS),
-            ("ne_variants", variants, VARIANTS),
-            ("td_algorithms", algorithms, ALGORITHMS),
-        ):
-            bad = [v for v in values if v not in allowed]
-            if bad:
-                raise ValueError(f"study.{name}: unknown {bad}; allowed: {list(allowed)}")
         every = INTERVALS | (config.get("checkpoints") or {})
         return cls(
             source.name,
