@@ -325,7 +325,9 @@ def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
     """The workflow passes the checkpoint interval to the run and Snakemake leaves the checkpoint (not an
     output) in place, so rerunning a killed job continues it, with the uninterrupted job's artifacts."""
     config = tmp_path / "long.yaml"
+    # generations long enough (trials, episode cap) that the checkpoint outlives a poll of 50 ms
     config.write_text(TINY.read_text().replace("source_generations: 2", "source_generations: 8")
+                      .replace("trials: 2", "trials: 6").replace("max_cycles: 300", "max_cycles: 3000")
                       + "checkpoints: {ne_every: 2, td_every: 2}\n")
     cell = "results/runs/ne/method~neat/variant~os/task~3v2/transfer~source/seed~00"
     target = f"{cell}/generations.parquet"
@@ -343,7 +345,8 @@ def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
     try:
         while not checkpoint.is_file() and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
-        os.killpg(proc.pid, signal.SIGKILL)
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
     finally:
         proc.wait(timeout=60)
     assert checkpoint.is_file(), "the job ended before it wrote a checkpoint"
