@@ -34,7 +34,7 @@ rule replay:
         results=RESULTS,
         max_frames=REPLAY_MAX_FRAMES,
         episode=REPLAY_EPISODE,
-        provenance=ANALYSIS_PROVENANCE,
+        provenance=analysis_provenance("replay.py"),
     threads: 1
     resources:
         mem_mb=2000,

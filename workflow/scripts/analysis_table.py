@@ -15,5 +15,5 @@ note = f"Produced with the {SimParams.from_dict(sm.config.get('sim')).label()}."
 written = write_table_files(data, sm.params.table_id, Path(sm.output.csv).parent, note)
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "td", "sim")}
 record_outputs(list(sm.output), sm.rule, {"table": sm.params.table_id}, study_config, list(sm.input), start,
-               time.time())
+               time.time(), code=sm.params.provenance["kat_source"])
 Path(sm.log[0]).write_text("".join(f"{p}\n" for p in written))

@@ -24,13 +24,13 @@ label = f"{method}/{choice['variant']} {choice['transfer']} champion (seed {choi
 rec = record_episode(task, champion.policy, champion.seed, sm.params.episode, champion.sim, label)
 write_animation(rec, sm.output.gif, max_frames=sm.params.max_frames)
 write_frames(rec, sm.output.frames)
-summary = {**choice, "run_dir": str(run_dir), "episode": sm.params.episode, "hold_seconds": rec.hold_cycles / 10,
-           "end_reason": rec.end_reason, "decisions": len(rec.decision_cycle),
-           "passes": int((rec.decision_action > 0).sum())}
+summary = {**choice, "run_dir": str(run_dir), "episode": sm.params.episode,
+           "hold_seconds": rec.hold_cycles / 10, "end_reason": rec.end_reason,
+           "decisions": len(rec.decision_cycle), "passes": int((rec.decision_action > 0).sum())}
 with atomic_path(sm.output.json) as tmp:
     tmp.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
 study_config = {k: sm.config.get(k) for k in ("study", "ne", "sim")}
 inputs = [sm.input.runs_parquet, str(run_dir / "champion.json"), str(run_dir / "generations.parquet")]
-record_outputs(list(sm.output), sm.rule, {"method": method, "task": task, **choice}, study_config, inputs, start,
-               time.time())
+record_outputs(list(sm.output), sm.rule, {"method": method, "task": task, **choice}, study_config, inputs,
+               start, time.time(), code=sm.params.provenance["kat_source"])
 Path(sm.log[0]).write_text(json.dumps(summary, sort_keys=True) + "\n")

@@ -3,15 +3,116 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
+from kat.layout import METHODS, VARIANTS  # noqa: F401  (kat.ne.settings.METHODS, .VARIANTS)
+from kat.policies.kinds import ACTIVATIONS
+from kat.rules import (
+    BOOLEAN,
+    COUNT,
+    NON_NEGATIVE,
+    POSITIVE,
+    PROBABILITY,
+    ConfigError,
+    Problem,
+    Rule,
+    _fmt,
+    check_values,
+    choice,
+    integer,
+    number,
+)
+from kat.search.archive import DEFAULT_K, DEFAULT_MAX_ADDED, DEFAULT_MAX_SIZE, DEFAULT_THRESHOLD
+from kat.search.genotypic import C1, C2, C3
+from kat.search.scores import DEFAULT_RHO
 from kat.settings import from_mapping
 
-METHODS = ("neat", "hyperneat")
-VARIANTS = ("os", "ns", "ons", "gns", "ogn")
 NEAT_INPUTS = ("fixed13", "full")
 MUTATION_MODES = ("per_gene", "per_offspring")
 WEIGHT_INITS = ("gaussian", "uniform")
+
+NOVELTY_VARIANTS = tuple(v for v in VARIANTS if v != "os")  # the searches that use k-nearest neighbours
+
+# The rule of every ne key (one line per key; kat.validation's schema and checks use them).
+NE_RULES: dict[str, Rule] = {
+    "pop_size": integer(2),
+    "trials": COUNT,
+    "source_generations": COUNT,
+    "target_generations": COUNT,
+    "weight_mutate_rate": PROBABILITY,
+    "weight_mutate_power": POSITIVE,
+    "weight_replace_rate": PROBABILITY,
+    "weight_min": number(),
+    "weight_max": number(),
+    "bias_mutate_rate": PROBABILITY,
+    "conn_add_prob": PROBABILITY,
+    "node_add_prob": PROBABILITY,
+    "neat_mutation": choice(MUTATION_MODES).about("NEAT mutation: per gene (neat-python) or per offspring"),
+    "cppn_mutation": choice(MUTATION_MODES).about("CPPN mutation: per gene, or per offspring (released "
+                                                  "HyperNEAT pack)"),
+    "offspring_weight_prob": PROBABILITY,
+    "asexual_prob": PROBABILITY,
+    "offspring_weight_scale": POSITIVE,
+    "cppn_conn_add_prob": PROBABILITY,
+    "cppn_conn_delete_prob": PROBABILITY,
+    "cppn_weight_init": choice(WEIGHT_INITS),
+    "cppn_leo_seed": BOOLEAN,
+    "survival_threshold": PROBABILITY,
+    "elitism": integer(0),
+    "compatibility_threshold": POSITIVE,
+    "compatibility_disjoint_coefficient": NON_NEGATIVE,
+    "compatibility_weight_coefficient": NON_NEGATIVE,
+    "max_species": COUNT,
+    "max_species_size": COUNT,
+    "threshold_step": POSITIVE,
+    "threshold_min": POSITIVE,
+    "max_stagnation": COUNT,
+    "prune_after": COUNT,
+    "prune_generations": COUNT,
+    "prune_conn_delete_prob": PROBABILITY,
+    "prune_node_delete_prob": PROBABILITY,
+    "neat_inputs": choice(NEAT_INPUTS),
+    "neat_activation": choice(ACTIVATIONS).about("the NEAT network's activation"),
+    "novelty_k": COUNT,
+    "archive_size": COUNT,
+    "archive_add": integer(0),
+    "novelty_threshold": POSITIVE,
+    "rho": PROBABILITY,
+    "gns_c1": NON_NEGATIVE,
+    "gns_c2": NON_NEGATIVE,
+    "gns_c3": NON_NEGATIVE,
+    "passes_max": POSITIVE,
+    "normaliser_seconds": POSITIVE,
+}
+
+
+def ne_consistency(ne: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
+    """The rules between ne keys (``bad``: keys already refused; ``variants``: the searches that will
+    run, for novelty_k)."""
+    problems = []
+    if not bad & {"max_species", "max_species_size", "pop_size"}:
+        cap = ne["max_species"] * ne["max_species_size"]
+        if cap < ne["pop_size"]:
+            problems.append(Problem(
+                "ne.max_species x ne.max_species_size", cap,
+                f"at least ne.pop_size ({ne['pop_size']}): {ne['max_species']} species of at most "
+                f"{ne['max_species_size']} genomes cannot hold the population",
+            ))
+    uses_novelty = bool(set(variants) & set(NOVELTY_VARIANTS))
+    if not bad & {"novelty_k", "pop_size"} and uses_novelty and ne["novelty_k"] >= ne["pop_size"]:
+        problems.append(Problem(
+            "ne.novelty_k", ne["novelty_k"],
+            f"an integer in [1, {ne['pop_size'] - 1}], below ne.pop_size ({ne['pop_size']}): the k "
+            "nearest neighbours are among the other genomes (and the archive)",
+        ))
+    if not bad & {"weight_min", "weight_max"} and not ne["weight_min"] < ne["weight_max"]:
+        problems.append(Problem("ne.weight_min", ne["weight_min"],
+                                f"a number below ne.weight_max ({_fmt(ne['weight_max'])})"))
+    if not bad & {"archive_add", "archive_size"} and ne["archive_add"] > ne["archive_size"]:
+        problems.append(Problem("ne.archive_add", ne["archive_add"],
+                                f"an integer in [0, {ne['archive_size']}], at most ne.archive_size"))
+    return problems
 
 
 @dataclass(frozen=True)
@@ -64,87 +165,26 @@ class NESettings:
     neat_inputs: str = "fixed13"
     neat_activation: str = "sigmoid"
     # searches (§3.4, Table 4.4)
-    novelty_k: int = 15
-    archive_size: int = 1000
-    archive_add: int = 10
-    novelty_threshold: float = 0.03
-    rho: float = 0.6
-    gns_c1: float = 1.0
-    gns_c2: float = 1.0
-    gns_c3: float = 0.4
+    novelty_k: int = DEFAULT_K
+    archive_size: int = DEFAULT_MAX_SIZE
+    archive_add: int = DEFAULT_MAX_ADDED
+    novelty_threshold: float = DEFAULT_THRESHOLD
+    rho: float = DEFAULT_RHO
+    gns_c1: float = C1
+    gns_c2: float = C2
+    gns_c3: float = C3
     passes_max: float = 20.0
     # performance
     normaliser_seconds: float = 18.0
 
     def __post_init__(self) -> None:
-        positive = (
-            "pop_size",
-            "trials",
-            "source_generations",
-            "target_generations",
-            "max_species",
-            "max_species_size",
-            "novelty_k",
-            "archive_size",
-            "max_stagnation",
-            "prune_after",
-            "prune_generations",
-        )
-        for name in positive:
-            if int(getattr(self, name)) < 1:
-                raise ValueError(f"ne.{name} must be at least 1, got {getattr(self, name)!r}")
-        probabilities = (
-            "weight_mutate_rate",
-            "weight_replace_rate",
-            "bias_mutate_rate",
-            "conn_add_prob",
-            "node_add_prob",
-            "survival_threshold",
-            "rho",
-            "prune_conn_delete_prob",
-            "prune_node_delete_prob",
-            "offspring_weight_prob",
-            "asexual_prob",
-            "cppn_conn_add_prob",
-            "cppn_conn_delete_prob",
-        )
-        for name in probabilities:
-            if not 0.0 <= float(getattr(self, name)) <= 1.0:
-                raise ValueError(f"ne.{name} must lie in [0, 1], got {getattr(self, name)!r}")
-        if not self.weight_min < self.weight_max:
-            raise ValueError(
-                f"ne.weight_min ({self.weight_min}) must be below ne.weight_max ({self.weight_max})"
-            )
-        if self.pop_size < 2:
-            raise ValueError(f"ne.pop_size must be at least 2, got {self.pop_size}")
-        if self.max_species * self.max_species_size < self.pop_size:
-            raise ValueError(
-                f"ne.max_species x ne.max_species_size ({self.max_species} x {self.max_species_size}) cannot "
-                f"hold ne.pop_size {self.pop_size}"
-            )
-        for name in ("neat_mutation", "cppn_mutation"):
-            if getattr(self, name) not in MUTATION_MODES:
-                raise ValueError(f"ne.{name} must be one of {MUTATION_MODES}, got {getattr(self, name)!r}")
-        if self.cppn_weight_init not in WEIGHT_INITS:
-            raise ValueError(
-                f"ne.cppn_weight_init must be one of {WEIGHT_INITS}, got {self.cppn_weight_init!r}"
-            )
-        if self.neat_inputs not in NEAT_INPUTS:
-            raise ValueError(f"ne.neat_inputs must be one of {NEAT_INPUTS}, got {self.neat_inputs!r}")
-        for name in (
-            "compatibility_threshold",
-            "threshold_step",
-            "threshold_min",
-            "novelty_threshold",
-            "normaliser_seconds",
-            "passes_max",
-            "weight_mutate_power",
-            "offspring_weight_scale",
-        ):
-            if not float(getattr(self, name)) > 0.0:
-                raise ValueError(f"ne.{name} must be positive, got {getattr(self, name)!r}")
-        if self.elitism < 0 or self.archive_add < 0:
-            raise ValueError("ne.elitism and ne.archive_add must be non-negative")
+        values = self.to_dict()
+        problems, bad = check_values("ne", NE_RULES, values)
+        # variants=(): which searches will run is not known here (novelty_k is checked against the
+        # population with the study's variants, by kat.validation.check_config)
+        problems += ne_consistency(values, bad, (), values)
+        if problems:
+            raise ConfigError(problems, "ne settings")
 
     @classmethod
     def from_dict(cls, values: dict | None) -> NESettings:

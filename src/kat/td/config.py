@@ -5,16 +5,66 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
+from kat.layout import ALGORITHMS
+from kat.rules import (
+    COUNT,
+    POSITIVE,
+    PROBABILITY,
+    Problem,
+    Rule,
+    choice,
+    number,
+)
 from kat.settings import from_mapping
 from kat.sim.task import SOURCE_TASK, Task
-from kat.td.tiles import TileCoding
 
-ALGORITHMS = ("sarsa", "q")
+if TYPE_CHECKING:
+    from kat.td.tiles import TileCoding
+
 TERMINAL_REWARDS = ("elapsed", "negated")
 SOURCE_EPISODES = 4500  # §5.4: 30 generations x 150
 TARGET_EPISODES = 15000  # §5.3: 100 generations x 150
+
+
+# The rule of every td key (one line per key; kat.validation's schema and checks use them).
+TD_RULES: dict[str, Rule] = {
+    "algorithm": choice(ALGORITHMS),
+    "alpha": number(0, 1, low_open=True),
+    "gamma": PROBABILITY,
+    "lam": PROBABILITY,
+    "epsilon": number(0, 1, nullable=True),
+    "min_trace": number(0, 1, high_open=True),
+    "terminal_reward": choice(TERMINAL_REWARDS),
+    "n_tilings": COUNT,
+    "distance_width": POSITIVE,
+    "angle_width": POSITIVE,
+    "centre_range": POSITIVE,
+    "pair_range": POSITIVE,
+    "angle_range": POSITIVE,
+    "block": COUNT,
+    "norm_seconds": POSITIVE,
+    "source_episodes": COUNT.about("learning episodes in the source task"),
+    "target_episodes": COUNT.about("learning episodes in a target task"),
+}
+
+
+def td_consistency(td: dict, bad: set, variants: tuple[str, ...], given: Mapping) -> list[Problem]:
+    """The rules between td keys (``bad``: keys already refused; ``given``: the keys a configuration set)."""
+    # Only a block the configuration sets is checked: the default (150, the thesis's) with short runs
+    # logs one partial block, which run_td handles; a block set longer than a run is a mistake.
+    if "block" not in given or bad & {"block", "source_episodes", "target_episodes"}:
+        return []
+    shortest = min(td["source_episodes"], td["target_episodes"])
+    if td["block"] > shortest:
+        return [Problem("td.block", td["block"],
+                        f"an integer in [1, {shortest}]: a block cannot be longer than a run "
+                        f"(td.source_episodes {td['source_episodes']}, "
+                        f"td.target_episodes {td['target_episodes']})")]
+    return []
 
 
 @dataclass(frozen=True)
@@ -34,6 +84,8 @@ class TDConfig:
     intervals ``[0, centre_range]``, ``[0, pair_range]`` and ``[0, angle_range]``.
     ``block``: episodes per logged block (150); ``norm_seconds``: hold time of task performance 1.0
     (18 s, Table 5.4's "maximum episodic length", as in §4.5: 0.748 x 18 = 13.5 s).
+    ``source_episodes``, ``target_episodes``: a study's run lengths (4500 and 15000, §5.3-5.4); one run's
+    length is :attr:`kat.td.run.TDRunSpec.episodes`.
     """
 
     algorithm: str = "sarsa"
@@ -51,6 +103,9 @@ class TDConfig:
     angle_range: float = 180.0
     block: int = 150
     norm_seconds: float = 18.0
+    # the study's run lengths (as NESettings' generations): episodes in the source task and in a target
+    source_episodes: int = SOURCE_EPISODES
+    target_episodes: int = TARGET_EPISODES
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -69,7 +124,8 @@ class TDConfig:
             raise ValueError(f"block must be at least 1, got {self.block}")
         if not self.norm_seconds > 0.0:
             raise ValueError(f"norm_seconds must be positive, got {self.norm_seconds}")
-        self.coding("3v2")  # validates the tile parameters
+        # the tile parameters are checked by the configuration's rules and by TileCoding.for_task when a
+        # run builds its coding (before its first episode), without compiling anything here
 
     @classmethod
     def from_dict(cls, values: dict | None) -> TDConfig:
@@ -92,6 +148,8 @@ class TDConfig:
 
     def coding(self, task: Task | str) -> TileCoding:
         """The tile coding of ``task``'s state vector under these parameters."""
+        from kat.td.tiles import TileCoding  # compiled: loaded only when a run needs it
+
         return TileCoding.for_task(task, self.n_tilings, self.distance_width, self.angle_width,
                                    self.centre_range, self.pair_range, self.angle_range)
 
