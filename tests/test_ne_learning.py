@@ -116,7 +116,7 @@ def test_kernel_weights_place_offsets():
     assert np.count_nonzero(w) == 400 + 380
 
 
-def test_learning_summary_and_plan():
+def test_learning_summary_and_plan(capsys):
     rows = []
     for seed in range(5):
         for gen, perf in ((1, 0.30 + 0.01 * seed), (2, 0.50 + 0.01 * seed)):
@@ -134,9 +134,9 @@ def test_learning_summary_and_plan():
     plan = plan_from_args(args)
     assert plan.settings.pop_size == 20 and plan.settings.cppn_mutation == "per_gene"
     assert plan.sim.turnover_cycles == 5 and plan.tasks == ("6v5",) and plan.seeds == (0, 1)
-    bad = parser.parse_args(["learning", "--set", "cppn_mutation=sometimes"])
-    with pytest.raises(ValueError, match="cppn_mutation"):
-        plan_from_args(bad)
+    with pytest.raises(SystemExit):  # refused while parsing, before any work
+        parser.parse_args(["learning", "--set", "cppn_mutation=sometimes"])
+    assert "cppn_mutation" in capsys.readouterr().err
 
 
 def test_substrate_decisions_do_not_depend_on_the_weight_range():

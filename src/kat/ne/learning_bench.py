@@ -19,6 +19,7 @@ from typing import TextIO
 import numpy as np
 import pandas as pd
 
+from kat.cli_types import setting_override
 from kat.ne.run import RunSpec, evolve
 from kat.ne.settings import NESettings
 from kat.sim.params import SimParams
@@ -158,13 +159,13 @@ def transfer_effect(curves: pd.DataFrame) -> list[str]:
 def plan_from_args(args) -> LearningPlan:
     """The plan of ``python -m kat.bench learning``: ``--config`` (its ne and sim sections), then
     ``--released``, ``--set`` / ``--sim-set`` and the scale flags, in that order."""
-    from kat.settings import load_sections, parse_overrides
+    from kat.settings import load_sections
 
     ne, sim_values = load_sections(args.config, ("ne", "sim"), "kat.bench learning")
     if args.released:
         sim_values = {**SimParams.released(args.released).to_dict(), **sim_values}
-    ne.update(parse_overrides(args.set or [], "kat.bench learning"))
-    sim_values.update(parse_overrides(args.sim_set or [], "kat.bench learning"))
+    ne.update(dict(args.set or []))
+    sim_values.update(dict(args.sim_set or []))
     scale = {"pop_size": args.pop, "trials": args.trials, "source_generations": args.source_generations,
              "target_generations": args.target_generations}
     ne.update({k: v for k, v in scale.items() if v is not None})
@@ -213,6 +214,8 @@ def add_parser(sub) -> None:
     p.add_argument("--variant", default="ons")
     p.add_argument("--released", choices=("neat", "hyperneat"), default=None,
                    help="simulator base SimParams.released(PROGRAM) (config sim keys still apply)")
-    p.add_argument("--sim-set", action="append", help="simulator parameter key=value (repeatable)")
-    p.add_argument("--set", action="append", help="ne setting key=value (repeatable)")
+    p.add_argument("--sim-set", action="append", type=setting_override("sim"),
+                   help="simulator parameter key=value (repeatable)")
+    p.add_argument("--set", action="append", type=setting_override("ne"),
+                   help="ne setting key=value (repeatable)")
     p.add_argument("--out", default=None, help="directory for learning_curves.csv and learning_summary.csv")
