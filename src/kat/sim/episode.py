@@ -38,7 +38,7 @@ from kat.sim.params import (
     P_TURNOVER,
 )
 from kat.sim.physics import collide, move_all, turn_to
-from kat.sim.released import collide_released, move_released, random_bodies, released_commands
+from kat.sim.released import CACHE_ROWS, collide_released, move_released, random_bodies, released_commands
 from kat.sim.state import (
     BX,
     BY,
@@ -76,11 +76,13 @@ def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
     (filled), intercept cycles (n,), accelerations (n + 1, 2), float32 inverse distances to the GetOpen
     grid plus a congestion row (n + 1, 25), GetOpen work space (5 + 2 (n + 1), 25) and a player order
     (n,). Rows 5..5+n of the GetOpen work space hold the released regime's per-player memory (carried
-    from cycle to cycle within an episode), the next n + 1 rows its collision work space."""
+    from cycle to cycle within an episode), the next n + 1 rows its collision work space, the last
+    CACHE_ROWS its per-cycle prediction cache."""
     tables = np.zeros((2, int(prm[P_HORIZON])))
     prediction_tables(prm, tables)
     return (tables, np.zeros(n_players, dtype=np.int64), np.zeros((n_players + 1, 2)),
-            np.zeros((n_players + 1, N_GRID), dtype=np.float32), np.zeros((5 + 2 * (n_players + 1), N_GRID)),
+            np.zeros((n_players + 1, N_GRID), dtype=np.float32),
+            np.zeros((5 + 2 * (n_players + 1) + CACHE_ROWS, N_GRID)),
             np.zeros(n_players, dtype=np.int64))
 
 
@@ -358,9 +360,10 @@ def finish_released(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm
                 counters[C_PASS_TARGET] = target
                 counters[C_PASS_CYCLE] = t
     mem = grid[5:6 + n]
-    released_commands(world, counters, n_keepers, prm, rng, acc, mem, h, target, prm[P_HALF], GRID_X, GRID_Y)
+    released_commands(world, counters, n_keepers, prm, rng, acc, mem, h, target, prm[P_HALF], GRID_X, GRID_Y,
+                      grid[7 + 2 * n:])
     move_released(world, acc, mem, prm, rng)
-    collide_released(world, prm, grid[6 + n:], rng)
+    collide_released(world, prm, grid[6 + n:7 + 2 * n], rng)
     referee(world, counters, n_keepers, prm)
 
 

@@ -88,6 +88,16 @@ MAX_MOMENT = 180.0
 MIN_POWER = -100.0
 COLLISION_EPS = 1e-10
 SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C# loop has none)
+# The per-cycle prediction cache (rows of the episode's work array, see allocate_work): within one cycle
+# the world does not change, so every player's predicted ball position after c cycles depends only on
+# which velocity ball_velocity_for picks (its mode) and c, and cycles_to_point(o, me, point) only on o,
+# the point and whether o == me. Row 2 (mode * N_PRED + c): ball x, y, filled flag, then the cycles of
+# player o predicted by another player (column CACHE_OTHER + o); the next row: by itself (column o).
+N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
+N_MODES = 3
+CACHE_ROWS = 2 * N_MODES * N_PRED
+CACHE_OK = 2
+CACHE_OTHER = 3
 
 
 @_jit
@@ -154,6 +164,40 @@ def predict_ball(world: np.ndarray, mem: np.ndarray, i: int, cycles: float,
     vx, vy = ball_velocity_for(world, mem, i, cycles)
     g = (1.0 - math.pow(prm[P_BDECAY], cycles)) / (1.0 - prm[P_BDECAY])
     return world[nb_, X] + vx * g, world[nb_, Y] + vy * g
+
+
+@_jit
+def ball_mode(mem: np.ndarray, i: int, cycles: int) -> int:
+    """Which velocity ball_velocity_for(i, cycles) extrapolates: 0 the current one, 1 the ring mean,
+    2 none (the same tests in the same order)."""
+    if mem[i, M_SAME] > 3 or cycles < 3:
+        return 0
+    if mem[i, M_CHG] > 2 and int(mem[mem.shape[0] - 1, R_COUNT]) > 1:
+        return 1
+    return 2
+
+
+@_jit
+def clear_cache(cache: np.ndarray) -> None:
+    """Forget the previous cycle's predictions."""
+    for r in range(N_MODES * N_PRED):
+        cache[2 * r, CACHE_OK] = 0.0
+
+
+@_jit
+def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
+                cache: np.ndarray) -> tuple[int, float, float]:
+    """predict_ball(me, c) for c < N_PRED through the cache: (the cache row, x, y)."""
+    row = 2 * (ball_mode(mem, me, c) * N_PRED + c)
+    if cache[row, CACHE_OK] == 0.0:
+        bx, by = predict_ball(world, mem, me, float(c), prm)
+        cache[row, 0] = bx
+        cache[row, 1] = by
+        cache[row, CACHE_OK] = 1.0
+        for o in range(world.shape[0] - 1):
+            cache[row, CACHE_OTHER + o] = -1.0
+            cache[row + 1, o] = -1.0
+    return row, cache[row, 0], cache[row, 1]
 
 
 # --- the players' model of their own motion ----------------------------------------------------------
@@ -337,9 +381,22 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
     return cycles
 
 
+@_jit
+def cached_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
+                  prm: np.ndarray, cache: np.ndarray) -> int:
+    """cycles_to_point(o, me, point) for the point of cache row ``row``, computed once per cycle."""
+    r = row + 1 if o == me else row
+    col = o if o == me else CACHE_OTHER + o
+    v = cache[r, col]
+    if v < 0.0:
+        v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
+        cache[r, col] = v
+    return int(v)
+
+
 @_njit
 def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int,
-                   prm: np.ndarray) -> tuple[int, int]:
+                   prm: np.ndarray, cache: np.ndarray) -> tuple[int, int]:
     """getFastestInSetTo(set, ball): (the player of lo..hi-1 first at the ball as ``me`` predicts it,
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
@@ -349,11 +406,11 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     while cycles < min_cycles and cycles <= 30:
         cycles += 1
         min_cycles = 100
-        bx, by = predict_ball(world, mem, me, float(cycles), prm)
+        row, bx, by = cached_ball(world, mem, me, cycles, prm, cache)
         for p in range(lo, hi):
             d = dist(world[p, X], world[p, Y], bx, by) / smax
             if d < min_cycles and d < cycles + 1:
-                c = cycles_to_point(world, mem, p, me, bx, by, prm)
+                c = cached_cycles(world, mem, p, me, row, bx, by, prm, cache)
                 if c < min_cycles:
                     min_cycles = c
                     fastest = p
@@ -361,7 +418,8 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
 
 
 @_njit
-def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.ndarray) -> int:
+def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.ndarray,
+                   cache: np.ndarray) -> int:
     """predictNrCyclesToBall(o, ball) as ``me`` predicts it."""
     nb_ = world.shape[0] - 1
     bx0 = world[nb_, X]
@@ -379,9 +437,9 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     while cycles <= to_obj and cycles < 30 and dist(qx, qy, prev_x, prev_y) > 10e-3:
         cycles += 1
         prev_x, prev_y = qx, qy
-        qx, qy = predict_ball(world, mem, me, float(cycles), prm)
+        row, qx, qy = cached_ball(world, mem, me, cycles, prm, cache)
         if dist(qx, qy, world[o, X], world[o, Y]) / prm[P_PSPEED] < cycles + 1:
-            to_obj = cycles_to_point(world, mem, o, me, qx, qy, prm)
+            to_obj = cached_cycles(world, mem, o, me, row, qx, qy, prm, cache)
     return to_obj
 
 
@@ -1192,7 +1250,7 @@ def observe(world: np.ndarray, mem: np.ndarray) -> None:
 @_njit
 def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: int, holder: int,
                 action_target: int, prm: np.ndarray, rng: np.ndarray, half: float, t: int,
-                grid_x: np.ndarray, grid_y: np.ndarray) -> None:
+                grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """keeper() for every keeper. The holder plays ``action_target`` (-1 hold, else the keeper to pass
     to); another keeper with the ball kickable holds it. Then, as in the C#, every keeper works out the
     fastest keeper and intercepts or gets open; a keeper that already kicked or turned keeps only the
@@ -1210,12 +1268,12 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
                 pass_to(world, acc, mem, i, action_target, n_keepers, n, prm, rng)
             else:
                 hold_ball(world, acc, mem, i, n_keepers, n, KEEPER_HOLD_RATIO, 52.5, prm, rng)
-        fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm)
+        fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm, cache)
         if fastest == i:
             intercept(world, acc, mem, i, n_keepers, n, t, half, prm)
             continue
         mem[i, M_TURNS] = 0.0
-        cycles = cycles_to_ball(world, mem, i, fastest, prm) if fastest >= 0 else 31
+        cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
         fx, fy = predict_ball(world, mem, i, float(cycles), prm)
         if mem[i, M_DONE] == 0.0:
             get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y)
@@ -1223,7 +1281,7 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
 
 @_njit
 def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: int, prm: np.ndarray,
-               rng: np.ndarray, half: float, t: int) -> None:
+               rng: np.ndarray, half: float, t: int, cache: np.ndarray) -> None:
     """taker() for every taker: the closest taker with the ball holds it; with more than two takers,
     all but the two closest to the ball mark; a taker turns to the ball when a keeper is closer to it
     than the closest taker and that taker (not itself) has it within reach; else it intercepts."""
@@ -1260,7 +1318,7 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
                     if dk < dj or (dk == dj and k < j):
                         rank += 1
             if rank >= 2:
-                with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm)
+                with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm, cache)
                 if not mark_most_open(world, acc, mem, j, n_keepers, with_ball, prm):
                     intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
                 continue
@@ -1378,14 +1436,16 @@ def collide_released(world: np.ndarray, prm: np.ndarray, post: np.ndarray, rng: 
 @_njit
 def released_commands(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.ndarray,
                       rng: np.ndarray, acc: np.ndarray, mem: np.ndarray, holder: int, target: int,
-                      half: float, grid_x: np.ndarray, grid_y: np.ndarray) -> None:
-    """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold)."""
+                      half: float, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
+    """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold);
+    ``cache`` (CACHE_ROWS, >= CACHE_OTHER + n) is the prediction cache's work space."""
     if counters[C_CYCLE] == 0:
         start_memory(world, mem)
     observe(world, mem)
+    clear_cache(cache)
     t = int(counters[C_CYCLE])
-    keepers_act(world, acc, mem, n_keepers, holder, target, prm, rng, half, t, grid_x, grid_y)
-    takers_act(world, acc, mem, n_keepers, prm, rng, half, t)
+    keepers_act(world, acc, mem, n_keepers, holder, target, prm, rng, half, t, grid_x, grid_y, cache)
+    takers_act(world, acc, mem, n_keepers, prm, rng, half, t, cache)
 
 
 @_jit
