@@ -799,6 +799,11 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         if dist(qx, qy, bx, by) / smax > c + kd or not in_field(bx, by, half):
             c += 1
             continue
+        if first != 100 and c > max(min_cycles, old) + 3 and not (
+                dist(bx, by, oix, oiy) < min(1.0, min_old) and math.sqrt(vbx * vbx + vby * vby) > 0.6):
+            # neither test below can pass at this c whatever the approach gives: skip simulating it
+            c += 1
+            continue
         px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
         for k in range(c):
             kind, value = command_to_move(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
