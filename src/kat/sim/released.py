@@ -274,16 +274,22 @@ def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycle
 
 
 @_njit
-def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                 prm: np.ndarray) -> tuple[int, float]:
+def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+                    prm: np.ndarray) -> tuple[int, float, float, float]:
     """predictCommandTurnTowards (no backward moves, dDistBack 2.5): the first turn towards (tx, ty),
-    or illegal when no turn is needed."""
+    or illegal when no turn is needed; also cos and sin of ``ang`` (degrees), which the dash that
+    follows an illegal answer reuses (the same values as recomputing them)."""
     kd = prm[P_KD]
     back = 2.5
     qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, prm)
-    d_line = line_distance(qx, qy, ang, tx, ty)
-    ang_to = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+    c0 = math.cos(ang * RAD)
+    s0 = math.sin(ang * RAD)
+    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine above
+    d_line = abs((tx - qx) * s0 - (ty - qy) * c0)
+    # the direction to the target from q: fixed while the loop below turns
+    th = theta_deg(tx - qx, ty - qy)
+    ang_to = norm_deg(th - ang)
     d_pos = dist(px, py, tx, ty)
     ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
     ang_tmp = ang_to
@@ -293,22 +299,74 @@ def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float
     d_pred = dist(qx, qy, tx, ty)
     while ((d_line > ratio * kd or (d_pred > back and abs(ang_to) > 90.0))
            and turns < 5 and abs(ang_tmp) > 7.0):
-        a = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+        a = norm_deg(th - ang)
         value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
         if turns == 0:
             first_kind = K_TURN
             first_value = value
         px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, prm)
         d_line = line_distance(qx, qy, ang, tx, ty)
-        ang_to = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+        ang_to = norm_deg(th - ang)
         turns += 1
     if turns > 1 and cycles < 4 and d_pred < back:
-        a = norm_deg(theta_deg(tx - qx, ty - qy) + 180.0 - o_body)
+        a = norm_deg(th + 180.0 - o_body)
         value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), prm)
         _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, prm)
         if line_distance(qx, qy, ang2, tx, ty) < 0.9 * kd:
-            return K_TURN, value
-    return first_kind, first_value
+            return K_TURN, value, c0, s0
+    return first_kind, first_value, c0, s0
+
+
+@_jit
+def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+                 prm: np.ndarray) -> tuple[int, float]:
+    """predictCommandTurnTowards: the command of :func:`turn_towards_cs`."""
+    kind, value, _, _ = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
+                                        prm)
+    return kind, value
+
+
+@_jit
+def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
+                      prm: np.ndarray) -> float:
+    """power_for_dash given cos and sin of the body angle."""
+    along = rx * c + ry * s
+    if cycles <= 0:
+        cycles = 1
+    r = prm[P_PDECAY]
+    acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
+    if acc > prm[P_PSPEED]:
+        acc = prm[P_PSPEED]
+    acc -= vx * c + vy * s
+    power = acc / prm[P_DASH_RATE]
+    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
+
+
+@_njit
+def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+              cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+              prm: np.ndarray) -> tuple[float, float, float, float, float]:
+    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty), the body's cosine
+    and sine computed once for the turn test, the dash power and the dash."""
+    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
+                                        prm)
+    if kind != K_ILLEGAL:
+        return after_turn(value, px, py, vx, vy, ang, prm)
+    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, prm)
+    # after_dash(power, ...) with the same cosine and sine
+    a = power * prm[P_DASH_RATE]
+    vx += a * c
+    vy += a * s
+    sp = math.sqrt(vx * vx + vy * vy)
+    smax = prm[P_PSPEED]
+    if sp > smax:
+        vx *= smax / sp
+        vy *= smax / sp
+    px += vx
+    py += vy
+    d = prm[P_PDECAY]
+    return px, py, vx * d, vy * d, ang
 
 
 @_njit
@@ -374,8 +432,7 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
     guard = 0
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
-        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
         cycles += 1
         guard += 1
     return cycles
@@ -806,8 +863,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             continue
         px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
         for k in range(c):
-            kind, value = command_to_move(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
-            px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
         d = dist(px, py, bx, by)
         if d < kd:
             if min_cycles == 100:
