@@ -835,6 +835,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     ovy = world[i, VY]
     obody = mem[i, M_BODY]
     nb_ = world.shape[0] - 1
+    # no simulated cycle moves the player further than this: a dash caps the speed at player_speed_max,
+    # a turn drifts by the (decaying) velocity; the margins absorb rounding
+    step_bound = max(smax, math.sqrt(ovx * ovx + ovy * ovy)) * (1.0 + 1e-9) + 1e-9
     min_cycles = 100
     first = 100
     min_old = 100.0
@@ -862,8 +865,16 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             c += 1
             continue
         px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
+        far = False
         for k in range(c):
+            if dist(px, py, bx, by) > (c - k) * step_bound + kd + 1e-9:
+                # out of reach in the cycles left: the approach ends beyond kd, which changes nothing
+                far = True
+                break
             px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
+        if far:
+            c += 1
+            continue
         d = dist(px, py, bx, by)
         if d < kd:
             if min_cycles == 100:
