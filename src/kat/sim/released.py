@@ -88,6 +88,16 @@ MAX_MOMENT = 180.0
 MIN_POWER = -100.0
 COLLISION_EPS = 1e-10
 SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C# loop has none)
+# The per-cycle prediction cache (rows of the episode's work array, see allocate_work): within one cycle
+# the world does not change, so every player's predicted ball position after c cycles depends only on
+# which velocity ball_velocity_for picks (its mode) and c, and cycles_to_point(o, me, point) only on o,
+# the point and whether o == me. Row 2 (mode * N_PRED + c): ball x, y, filled flag, then the cycles of
+# player o predicted by another player (column CACHE_OTHER + o); the next row: by itself (column o).
+N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
+N_MODES = 3
+CACHE_ROWS = 2 * N_MODES * N_PRED
+CACHE_OK = 2
+CACHE_OTHER = 3
 
 
 @_jit
@@ -154,6 +164,40 @@ def predict_ball(world: np.ndarray, mem: np.ndarray, i: int, cycles: float,
     vx, vy = ball_velocity_for(world, mem, i, cycles)
     g = (1.0 - math.pow(prm[P_BDECAY], cycles)) / (1.0 - prm[P_BDECAY])
     return world[nb_, X] + vx * g, world[nb_, Y] + vy * g
+
+
+@_jit
+def ball_mode(mem: np.ndarray, i: int, cycles: int) -> int:
+    """Which velocity ball_velocity_for(i, cycles) extrapolates: 0 the current one, 1 the ring mean,
+    2 none (the same tests in the same order)."""
+    if mem[i, M_SAME] > 3 or cycles < 3:
+        return 0
+    if mem[i, M_CHG] > 2 and int(mem[mem.shape[0] - 1, R_COUNT]) > 1:
+        return 1
+    return 2
+
+
+@_jit
+def clear_cache(cache: np.ndarray) -> None:
+    """Forget the previous cycle's predictions."""
+    for r in range(N_MODES * N_PRED):
+        cache[2 * r, CACHE_OK] = 0.0
+
+
+@_jit
+def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
+                cache: np.ndarray) -> tuple[int, float, float]:
+    """predict_ball(me, c) for c < N_PRED through the cache: (the cache row, x, y)."""
+    row = 2 * (ball_mode(mem, me, c) * N_PRED + c)
+    if cache[row, CACHE_OK] == 0.0:
+        bx, by = predict_ball(world, mem, me, float(c), prm)
+        cache[row, 0] = bx
+        cache[row, 1] = by
+        cache[row, CACHE_OK] = 1.0
+        for o in range(world.shape[0] - 1):
+            cache[row, CACHE_OTHER + o] = -1.0
+            cache[row + 1, o] = -1.0
+    return row, cache[row, 0], cache[row, 1]
 
 
 # --- the players' model of their own motion ----------------------------------------------------------
@@ -230,16 +274,22 @@ def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycle
 
 
 @_njit
-def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                 prm: np.ndarray) -> tuple[int, float]:
+def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+                    prm: np.ndarray) -> tuple[int, float, float, float]:
     """predictCommandTurnTowards (no backward moves, dDistBack 2.5): the first turn towards (tx, ty),
-    or illegal when no turn is needed."""
+    or illegal when no turn is needed; also cos and sin of ``ang`` (degrees), which the dash that
+    follows an illegal answer reuses (the same values as recomputing them)."""
     kd = prm[P_KD]
     back = 2.5
     qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, prm)
-    d_line = line_distance(qx, qy, ang, tx, ty)
-    ang_to = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+    c0 = math.cos(ang * RAD)
+    s0 = math.sin(ang * RAD)
+    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine above
+    d_line = abs((tx - qx) * s0 - (ty - qy) * c0)
+    # the direction to the target from q: fixed while the loop below turns
+    th = theta_deg(tx - qx, ty - qy)
+    ang_to = norm_deg(th - ang)
     d_pos = dist(px, py, tx, ty)
     ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
     ang_tmp = ang_to
@@ -249,22 +299,74 @@ def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float
     d_pred = dist(qx, qy, tx, ty)
     while ((d_line > ratio * kd or (d_pred > back and abs(ang_to) > 90.0))
            and turns < 5 and abs(ang_tmp) > 7.0):
-        a = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+        a = norm_deg(th - ang)
         value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
         if turns == 0:
             first_kind = K_TURN
             first_value = value
         px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, prm)
         d_line = line_distance(qx, qy, ang, tx, ty)
-        ang_to = norm_deg(theta_deg(tx - qx, ty - qy) - ang)
+        ang_to = norm_deg(th - ang)
         turns += 1
     if turns > 1 and cycles < 4 and d_pred < back:
-        a = norm_deg(theta_deg(tx - qx, ty - qy) + 180.0 - o_body)
+        a = norm_deg(th + 180.0 - o_body)
         value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), prm)
         _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, prm)
         if line_distance(qx, qy, ang2, tx, ty) < 0.9 * kd:
-            return K_TURN, value
-    return first_kind, first_value
+            return K_TURN, value, c0, s0
+    return first_kind, first_value, c0, s0
+
+
+@_jit
+def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+                 prm: np.ndarray) -> tuple[int, float]:
+    """predictCommandTurnTowards: the command of :func:`turn_towards_cs`."""
+    kind, value, _, _ = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
+                                        prm)
+    return kind, value
+
+
+@_jit
+def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
+                      prm: np.ndarray) -> float:
+    """power_for_dash given cos and sin of the body angle."""
+    along = rx * c + ry * s
+    if cycles <= 0:
+        cycles = 1
+    r = prm[P_PDECAY]
+    acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
+    if acc > prm[P_PSPEED]:
+        acc = prm[P_PSPEED]
+    acc -= vx * c + vy * s
+    power = acc / prm[P_DASH_RATE]
+    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
+
+
+@_njit
+def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
+              cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+              prm: np.ndarray) -> tuple[float, float, float, float, float]:
+    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty), the body's cosine
+    and sine computed once for the turn test, the dash power and the dash."""
+    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
+                                        prm)
+    if kind != K_ILLEGAL:
+        return after_turn(value, px, py, vx, vy, ang, prm)
+    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, prm)
+    # after_dash(power, ...) with the same cosine and sine
+    a = power * prm[P_DASH_RATE]
+    vx += a * c
+    vy += a * s
+    sp = math.sqrt(vx * vx + vy * vy)
+    smax = prm[P_PSPEED]
+    if sp > smax:
+        vx *= smax / sp
+        vy *= smax / sp
+    px += vx
+    py += vy
+    d = prm[P_PDECAY]
+    return px, py, vx * d, vy * d, ang
 
 
 @_njit
@@ -330,16 +432,28 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
     guard = 0
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
-        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
         cycles += 1
         guard += 1
     return cycles
 
 
+@_jit
+def cached_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
+                  prm: np.ndarray, cache: np.ndarray) -> int:
+    """cycles_to_point(o, me, point) for the point of cache row ``row``, computed once per cycle."""
+    r = row + 1 if o == me else row
+    col = o if o == me else CACHE_OTHER + o
+    v = cache[r, col]
+    if v < 0.0:
+        v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
+        cache[r, col] = v
+    return int(v)
+
+
 @_njit
 def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int,
-                   prm: np.ndarray) -> tuple[int, int]:
+                   prm: np.ndarray, cache: np.ndarray) -> tuple[int, int]:
     """getFastestInSetTo(set, ball): (the player of lo..hi-1 first at the ball as ``me`` predicts it,
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
@@ -349,11 +463,11 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     while cycles < min_cycles and cycles <= 30:
         cycles += 1
         min_cycles = 100
-        bx, by = predict_ball(world, mem, me, float(cycles), prm)
+        row, bx, by = cached_ball(world, mem, me, cycles, prm, cache)
         for p in range(lo, hi):
             d = dist(world[p, X], world[p, Y], bx, by) / smax
             if d < min_cycles and d < cycles + 1:
-                c = cycles_to_point(world, mem, p, me, bx, by, prm)
+                c = cached_cycles(world, mem, p, me, row, bx, by, prm, cache)
                 if c < min_cycles:
                     min_cycles = c
                     fastest = p
@@ -361,7 +475,8 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
 
 
 @_njit
-def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.ndarray) -> int:
+def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.ndarray,
+                   cache: np.ndarray) -> int:
     """predictNrCyclesToBall(o, ball) as ``me`` predicts it."""
     nb_ = world.shape[0] - 1
     bx0 = world[nb_, X]
@@ -379,9 +494,9 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     while cycles <= to_obj and cycles < 30 and dist(qx, qy, prev_x, prev_y) > 10e-3:
         cycles += 1
         prev_x, prev_y = qx, qy
-        qx, qy = predict_ball(world, mem, me, float(cycles), prm)
+        row, qx, qy = cached_ball(world, mem, me, cycles, prm, cache)
         if dist(qx, qy, world[o, X], world[o, Y]) / prm[P_PSPEED] < cycles + 1:
-            to_obj = cycles_to_point(world, mem, o, me, qx, qy, prm)
+            to_obj = cached_cycles(world, mem, o, me, row, qx, qy, prm, cache)
     return to_obj
 
 
@@ -720,6 +835,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     ovy = world[i, VY]
     obody = mem[i, M_BODY]
     nb_ = world.shape[0] - 1
+    # no simulated cycle moves the player further than this: a dash caps the speed at player_speed_max,
+    # a turn drifts by the (decaying) velocity; the margins absorb rounding
+    step_bound = max(smax, math.sqrt(ovx * ovx + ovy * ovy)) * (1.0 + 1e-9) + 1e-9
     min_cycles = 100
     first = 100
     min_old = 100.0
@@ -741,10 +859,22 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         if dist(qx, qy, bx, by) / smax > c + kd or not in_field(bx, by, half):
             c += 1
             continue
+        if first != 100 and c > max(min_cycles, old) + 3 and not (
+                dist(bx, by, oix, oiy) < min(1.0, min_old) and math.sqrt(vbx * vbx + vby * vby) > 0.6):
+            # neither test below can pass at this c whatever the approach gives: skip simulating it
+            c += 1
+            continue
         px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
+        far = False
         for k in range(c):
-            kind, value = command_to_move(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
-            px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+            if dist(px, py, bx, by) > (c - k) * step_bound + kd + 1e-9:
+                # out of reach in the cycles left: the approach ends beyond kd, which changes nothing
+                far = True
+                break
+            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
+        if far:
+            c += 1
+            continue
         d = dist(px, py, bx, by)
         if d < kd:
             if min_cycles == 100:
@@ -1192,7 +1322,7 @@ def observe(world: np.ndarray, mem: np.ndarray) -> None:
 @_njit
 def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: int, holder: int,
                 action_target: int, prm: np.ndarray, rng: np.ndarray, half: float, t: int,
-                grid_x: np.ndarray, grid_y: np.ndarray) -> None:
+                grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """keeper() for every keeper. The holder plays ``action_target`` (-1 hold, else the keeper to pass
     to); another keeper with the ball kickable holds it. Then, as in the C#, every keeper works out the
     fastest keeper and intercepts or gets open; a keeper that already kicked or turned keeps only the
@@ -1210,12 +1340,12 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
                 pass_to(world, acc, mem, i, action_target, n_keepers, n, prm, rng)
             else:
                 hold_ball(world, acc, mem, i, n_keepers, n, KEEPER_HOLD_RATIO, 52.5, prm, rng)
-        fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm)
+        fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm, cache)
         if fastest == i:
             intercept(world, acc, mem, i, n_keepers, n, t, half, prm)
             continue
         mem[i, M_TURNS] = 0.0
-        cycles = cycles_to_ball(world, mem, i, fastest, prm) if fastest >= 0 else 31
+        cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
         fx, fy = predict_ball(world, mem, i, float(cycles), prm)
         if mem[i, M_DONE] == 0.0:
             get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y)
@@ -1223,7 +1353,7 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
 
 @_njit
 def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: int, prm: np.ndarray,
-               rng: np.ndarray, half: float, t: int) -> None:
+               rng: np.ndarray, half: float, t: int, cache: np.ndarray) -> None:
     """taker() for every taker: the closest taker with the ball holds it; with more than two takers,
     all but the two closest to the ball mark; a taker turns to the ball when a keeper is closer to it
     than the closest taker and that taker (not itself) has it within reach; else it intercepts."""
@@ -1260,7 +1390,7 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
                     if dk < dj or (dk == dj and k < j):
                         rank += 1
             if rank >= 2:
-                with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm)
+                with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm, cache)
                 if not mark_most_open(world, acc, mem, j, n_keepers, with_ball, prm):
                     intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
                 continue
@@ -1378,14 +1508,16 @@ def collide_released(world: np.ndarray, prm: np.ndarray, post: np.ndarray, rng: 
 @_njit
 def released_commands(world: np.ndarray, counters: np.ndarray, n_keepers: int, prm: np.ndarray,
                       rng: np.ndarray, acc: np.ndarray, mem: np.ndarray, holder: int, target: int,
-                      half: float, grid_x: np.ndarray, grid_y: np.ndarray) -> None:
-    """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold)."""
+                      half: float, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
+    """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold);
+    ``cache`` (CACHE_ROWS, >= CACHE_OTHER + n) is the prediction cache's work space."""
     if counters[C_CYCLE] == 0:
         start_memory(world, mem)
     observe(world, mem)
+    clear_cache(cache)
     t = int(counters[C_CYCLE])
-    keepers_act(world, acc, mem, n_keepers, holder, target, prm, rng, half, t, grid_x, grid_y)
-    takers_act(world, acc, mem, n_keepers, prm, rng, half, t)
+    keepers_act(world, acc, mem, n_keepers, holder, target, prm, rng, half, t, grid_x, grid_y, cache)
+    takers_act(world, acc, mem, n_keepers, prm, rng, half, t, cache)
 
 
 @_jit
