@@ -128,7 +128,7 @@ def test_an_analysis_edit_reruns_only_analysis_jobs_and_a_simulator_edit_reruns_
     simulator = snakemake(tiny_study, "-n", "--cores", "2", "all", config=TINY,
                           env=edited_package(tmp_path / "sim", "sim/physics.py"))
     assert planned(simulator) == {"all": 1, "aggregate": 1, "baselines": 1, "ne_run": 24, "td_run": 12,
-                                  **TINY_ANALYSIS}
+                                  **TINY_ANALYSIS, **TINY_REPLAYS}
 
 
 def test_building_the_dag_imports_no_compiler_or_plotting_library(tmp_path):
@@ -336,9 +336,10 @@ def test_a_killed_run_job_resumes_from_its_checkpoint(tmp_path):
     """The workflow passes the checkpoint interval to the run and Snakemake leaves the checkpoint (not an
     output) in place, so rerunning a killed job continues it, with the uninterrupted job's artifacts."""
     config = tmp_path / "long.yaml"
-    # generations long enough (trials, episode cap) that the checkpoint outlives a poll of 50 ms
-    config.write_text(TINY.read_text().replace("source_generations: 2", "source_generations: 8")
-                      .replace("trials: 2", "trials: 6").replace("max_cycles: 300", "max_cycles: 3000")
+    # a run long enough after its first checkpoint (38 more generations of 240 episodes) that the poll of
+    # 50 ms kills it well before it ends, however fast the machine
+    config.write_text(TINY.read_text().replace("source_generations: 2", "source_generations: 40")
+                      .replace("trials: 2", "trials: 30").replace("max_cycles: 300", "max_cycles: 3000")
                       + "checkpoints: {ne_every: 2, td_every: 2}\n")
     cell = "results/runs/ne/method~neat/variant~os/task~3v2/transfer~source/seed~00"
     target = f"{cell}/generations.parquet"
