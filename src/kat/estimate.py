@@ -151,22 +151,17 @@ def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episod
     from kat.sim.task import Task
 
     jobs = []
-    for c in study.ne_cells():
-        gens = study.ne_generations(c["transfer"])
-        name = f"ne/{c['method']}/{c['variant']}/{c['task']}/{c['transfer']}/{c['seed']}"
-        after = ()
-        if c["transfer"] == "bt":
-            after = (f"ne/{c['method']}/{c['variant']}/{study.source_task}/source/{c['seed']}",)
-        jobs.append(Job(name, "ne", cal.job_overhead + gens * cal.ne_generation[(c["method"], c["task"])],
-                        after))
-    for c in study.td_cells():
-        episodes = study.td_episodes(c["transfer"])
-        name = f"td/{c['algorithm']}/{c['task']}/{c['transfer']}/{c['seed']}"
-        after = ()
-        if c["transfer"] == "bt":
-            after = (f"td/{c['algorithm']}/{study.source_task}/source/{c['seed']}",)
-        jobs.append(Job(name, "td", cal.job_overhead + episodes * cal.td_episode[(c["algorithm"], c["task"])],
-                        after))
+    # a run job: its units (generations or episodes) times their calibrated cost; a bt run after its source
+    runs = (("ne", study.ne_cells(), ("method", "variant"), study.ne_generations,
+             lambda c: cal.ne_generation[(c["method"], c["task"])]),
+            ("td", study.td_cells(), ("algorithm",), study.td_episodes,
+             lambda c: cal.td_episode[(c["algorithm"], c["task"])]))
+    for kind, cells, keys, units, unit_cost in runs:
+        for c in cells:
+            head = "/".join([kind, *(c[k] for k in keys)])
+            name = f"{head}/{c['task']}/{c['transfer']}/{c['seed']}"
+            after = (f"{head}/{study.source_task}/source/{c['seed']}",) if c["transfer"] == "bt" else ()
+            jobs.append(Job(name, kind, cal.job_overhead + units(c["transfer"]) * unit_cost(c), after))
     for task in tasks:
         name = Task.parse(task).name
         jobs.append(Job(f"baselines/{name}", "baselines",
