@@ -19,9 +19,10 @@ import numpy as np
 import pandas as pd
 
 from kat.analysis import measures
+from kat.analysis.checks import learning_markdown
 from kat.analysis.data import METHOD_LABEL, StudyData, task_key
 from kat.analysis.labels import key_label, task_label
-from kat.analysis.stats import ALPHA, compare
+from kat.analysis.stats import ALPHA, POWER, compare, detectable_effect
 from kat.io import atomic_path
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
@@ -52,6 +53,7 @@ def _comparison(label: str, a, b, claimed: int) -> dict:
         "p": c.p,
         "d": c.d,
         "min_p": c.min_p,
+        "detectable_d": detectable_effect(c.n_a, c.n_b),
         "significant": c.significant,
         "supports": c.significant and direction > 0,
         "contradicts": c.significant and direction < 0,
@@ -74,6 +76,11 @@ def verdict_of(evidence: pd.DataFrame) -> tuple[str, str]:
         if len(d)
         else f"{s_for} of {n} significant for, {s_against} against"
     )
+    detectable = tested.get("detectable_d", pd.Series(dtype=float)).astype(float)
+    detectable = detectable.replace(np.inf, np.nan).dropna()
+    if len(detectable):
+        text += (f"; at these sample sizes a comparison detects an effect of d = ±{detectable.median():.2f} "
+                 f"with {POWER:.0%} power")
     if not (tested["min_p"] < ALPHA).any():
         return (
             INCONCLUSIVE,
@@ -98,6 +105,7 @@ def _claim(claim_id: str, statement: str, source: str, rows: list[dict]) -> Clai
             "p",
             "d",
             "min_p",
+            "detectable_d",
             "significant",
             "supports",
             "contradicts",
@@ -346,7 +354,9 @@ def evaluate_claims(data: StudyData) -> list[Claim]:
     ]
 
 
-def claims_markdown(claims: list[Claim], context: str = "") -> str:
+def claims_markdown(claims: list[Claim], context: str = "", learning: pd.DataFrame | None = None) -> str:
+    """The report: context, the verdict rules, one row per claim, the learning check (when given, see
+    :mod:`kat.analysis.checks`), then each claim's comparisons with the effect size they could detect."""
     lines = ["# The thesis's headline claims at this study's scale", ""]
     if context:
         lines += [context, ""]
@@ -357,26 +367,30 @@ def claims_markdown(claims: list[Claim], context: str = "") -> str:
         "|---|---|---|---|",
     ]
     lines += [f"| {c.statement} | **{c.verdict}** | {c.summary} | {c.source} |" for c in claims]
+    if learning is not None:
+        lines += ["", *learning_markdown(learning)]
     for c in claims:
         lines += ["", f"## {c.statement}", "", f"Verdict: **{c.verdict}** — {c.summary}.", ""]
         if len(c.evidence):
-            lines += ["| comparison | n | mean a | mean b | p | d |", "|---|---|---|---|---|---|"]
+            power = f"detectable \\|d\\| ({POWER:.0%} power)"
+            lines += [f"| comparison | n | mean a | mean b | p | d | {power} |", "|---" * 7 + "|"]
             for r in c.evidence.itertuples(index=False):
                 mark = " ✓" if r.supports else (" ✗" if r.contradicts else "")
                 lines.append(
                     f"| {r.comparison} | {r.n_a}/{r.n_b} | {r.mean_a:.3f} | {r.mean_b:.3f} | "
-                    f"{r.p:.3g}{mark} | {r.d:.2f} |"
+                    f"{r.p:.3g}{mark} | {r.d:.2f} | {r.detectable_d:.2f} |"
                 )
     return "\n".join(lines) + "\n"
 
 
 def write_claims(
-    claims: list[Claim], markdown_path: str | Path, csv_path: str | Path | None = None, context: str = ""
+    claims: list[Claim], markdown_path: str | Path, csv_path: str | Path | None = None, context: str = "",
+    learning: pd.DataFrame | None = None,
 ) -> list[Path]:
     """Write the claims report (Markdown) and, optionally, every comparison behind it (CSV)."""
     written = []
     with atomic_path(markdown_path) as tmp:
-        tmp.write_text(claims_markdown(claims, context))
+        tmp.write_text(claims_markdown(claims, context, learning))
     written.append(Path(markdown_path))
     if csv_path is not None:
         frames = [c.evidence.assign(claim=c.id, verdict=c.verdict) for c in claims if len(c.evidence)]

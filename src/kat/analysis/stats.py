@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
+from scipy.optimize import brentq
 
 ALPHA = 0.05
 
@@ -112,3 +113,33 @@ def compare(a, b) -> Comparison:
         cohens_d(a, b),
         min_p_value(len(a), len(b)),
     )
+
+
+POWER = 0.8
+# Mann-Whitney's asymptotic relative efficiency against the t-test under normal data: it needs pi / 3
+# times as many runs for the same power.
+MWU_EFFICIENCY = 3.0 / math.pi
+
+
+def detectable_effect(n_a: int, n_b: int, alpha: float = ALPHA, power: float = POWER) -> float:
+    """The smallest |Cohen's d| a two-sided Mann-Whitney test on samples of ``n_a`` and ``n_b`` runs
+    detects with probability ``power`` at level ``alpha`` (normal data; the t-test's noncentral-t power
+    with both sizes scaled by Mann-Whitney's efficiency 3/pi). Infinite when the sizes cannot give
+    p < ``alpha`` at all, NaN for an empty sample."""
+    if n_a < 1 or n_b < 1:
+        return math.nan
+    if min_p_value(n_a, n_b) >= alpha:
+        return math.inf
+    ea, eb = n_a * MWU_EFFICIENCY, n_b * MWU_EFFICIENCY
+    df = max(ea + eb - 2.0, 1.0)
+    scale = math.sqrt(ea * eb / (ea + eb))
+    crit = stats.t.ppf(1.0 - alpha / 2.0, df)
+
+    def shortfall(d: float) -> float:
+        nc = d * scale
+        return float(stats.nct.sf(crit, df, nc) + stats.nct.cdf(-crit, df, nc)) - power
+
+    high = 1.0
+    while shortfall(high) < 0.0:
+        high *= 2.0
+    return float(brentq(shortfall, 0.0, high, xtol=1e-6))
