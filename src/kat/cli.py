@@ -158,14 +158,51 @@ def cmd_provenance(args: argparse.Namespace) -> int:
     import json
     from dataclasses import asdict
 
-    from kat.provenance import chain, format_tree, problems_of, summary
+    from kat.provenance import chain, format_tree, problems_of, sidecar_path, summary
+    from kat.publish import find_manifest, manifest_chain
 
-    tree = chain(args.path, args.root)
+    # a published file (docs/results/...) has no sidecar: its manifest carries the chain
+    if not sidecar_path(args.path).is_file() and find_manifest(args.path) is not None:
+        tree = manifest_chain(args.path)
+    else:
+        tree = chain(args.path, args.root)
     if args.json:
         print(json.dumps({"tree": asdict(tree), "summary": summary(tree)}, indent=2, default=str))
     else:
         print(format_tree(tree))
     return 1 if problems_of(tree) else 0
+
+
+def add_publish_parser(sub) -> None:
+    """Register ``kat publish RESULTS_DIR OUT_DIR --command CMD [--config FILE] [--wall-seconds S]``."""
+    from kat.cli_types import existing_dir, existing_file
+
+    cmd = sub.add_parser("publish", help="copy a study's claims report, key tables and figures into OUT_DIR "
+                                         "with a manifest carrying their provenance")
+    cmd.add_argument("results", metavar="RESULTS_DIR", type=existing_dir,
+                     help="the workflow's results directory")
+    cmd.add_argument("out", metavar="OUT_DIR", help="where to publish, e.g. docs/results/evidence")
+    cmd.add_argument("--command", required=True, help="the command that produced the results (recorded)")
+    cmd.add_argument("--config", type=existing_file,
+                     help="the study's config file (recorded with its digest)")
+    cmd.add_argument("--wall-seconds", type=float, help="the study's wall time (recorded)")
+    cmd.add_argument("--files", nargs="+", help="paths under RESULTS_DIR (default: the evidence selection)")
+    cmd.set_defaults(func=cmd_publish)
+
+
+def cmd_publish(args: argparse.Namespace) -> int:
+    """Publish (kat.publish.publish); 1 with the problems listed when the chains are incomplete."""
+    from kat.publish import publish
+
+    config = yaml.safe_load(Path(args.config).read_text()) if args.config else None
+    try:
+        path = publish(args.results, args.out, command=args.command, config=config,
+                       wall_seconds=args.wall_seconds, files=args.files)
+    except ValueError as err:
+        print(f"kat publish: {err}", file=sys.stderr)
+        return 1
+    print(path)
+    return 0
 
 
 def add_verify_parser(sub) -> None:
@@ -238,6 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_evolve_parser(sub)
     add_provenance_parser(sub)
     add_verify_parser(sub)
+    add_publish_parser(sub)
     add_cells_parser(sub)
     add_estimate_parser(sub)
     add_analyse_parser(sub)

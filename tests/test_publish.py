@@ -1,0 +1,109 @@
+"""kat.publish: published files carry their provenance in a manifest; `kat provenance` reads it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from kat.cli import main
+from kat.provenance import chain, record_outputs, summary
+from kat.publish import MANIFEST, check_published, evidence_selection, manifest_chain, publish
+
+PUBLISHED_EVIDENCE = Path(__file__).resolve().parent.parent / "docs" / "results" / "evidence"
+
+
+def _study(tmp_path: Path, monkeypatch) -> Path:
+    """results/ with two runs -> an aggregate -> a table and a claims report, every step with a sidecar."""
+    monkeypatch.chdir(tmp_path)
+    runs = []
+    for seed in (0, 1):
+        run = Path(f"results/runs/ne/seed~0{seed}/generations.parquet")
+        run.parent.mkdir(parents=True)
+        run.write_bytes(f"run {seed}".encode())
+        record_outputs([run], "ne_run", {"method": "neat", "seed": seed}, {"ne": {"pop_size": 8}}, [], 0.0, 1.0)
+        runs.append(str(run))
+    agg = Path("results/aggregate/runs.parquet")
+    agg.parent.mkdir(parents=True)
+    agg.write_bytes(b"aggregate")
+    record_outputs([agg], "aggregate", {}, {"study": {"seeds": 2}}, runs, 0.0, 1.0)
+    outputs = [Path("results/tables/table_A_1.md"), Path("results/report/claims.md")]
+    for out in outputs:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(f"# {out.name}\n")
+    record_outputs(outputs, "analysis", {}, {"study": {"seeds": 2}}, [str(agg)], 0.0, 1.0)
+    return tmp_path / "results"
+
+
+FILES = ["tables/table_A_1.md", "report/claims.md"]
+
+
+def test_publish_copies_and_the_manifest_carries_the_chain(tmp_path, monkeypatch):
+    results = _study(tmp_path, monkeypatch)
+    out = tmp_path / "docs" / "evidence"
+    manifest = publish(results, out, command="snakemake all", config={"study": {"seeds": 2}},
+                       wall_seconds=12.5, files=FILES)
+    data = json.loads(manifest.read_text())
+    assert set(data["files"]) == set(FILES)
+    assert (out / FILES[0]).read_bytes() == (results / FILES[0]).read_bytes()
+    assert data["command"] == "snakemake all" and data["wall_seconds"] == 12.5
+    assert check_published(out) == []
+    original = summary(chain(results / FILES[0], tmp_path))
+    rebuilt = manifest_chain(out / FILES[0])
+    assert summary(rebuilt) == original
+    assert original["runs"] == 2 and original["seeds"] == [0, 1] and original["problems"] == 0
+    assert {n.rule for n in rebuilt.walk()} == {"analysis", "aggregate", "ne_run"}
+
+
+def test_republishing_the_same_results_is_byte_identical_but_for_the_timestamp(tmp_path, monkeypatch):
+    results = _study(tmp_path, monkeypatch)
+    first = json.loads(publish(results, tmp_path / "a", command="c", files=FILES).read_text())
+    second = json.loads(publish(results, tmp_path / "b", command="c", files=FILES).read_text())
+    first.pop("published_at")
+    second.pop("published_at")
+    assert first == second
+
+
+def test_a_changed_or_extra_published_file_is_reported(tmp_path, monkeypatch):
+    results = _study(tmp_path, monkeypatch)
+    out = tmp_path / "pub"
+    publish(results, out, command="c", files=FILES)
+    (out / FILES[1]).write_text("edited\n")
+    (out / "stray.txt").write_text("x")
+    problems = check_published(out)
+    assert any("claims.md: sha256 differs" in p for p in problems)
+    assert any("stray.txt: not in the manifest" in p for p in problems)
+    assert "hash mismatch" in manifest_chain(out / FILES[1]).flags
+
+
+def test_publish_refuses_incomplete_provenance_before_copying(tmp_path, monkeypatch):
+    results = _study(tmp_path, monkeypatch)
+    (results / "runs/ne/seed~01/generations.parquet").write_bytes(b"changed after the analysis")
+    out = tmp_path / "pub"
+    with pytest.raises(ValueError, match="hash mismatch"):
+        publish(results, out, command="c", files=FILES)
+    assert not out.exists()
+    with pytest.raises(ValueError, match="missing"):
+        publish(results, out, command="c", files=["tables/nope.md"])
+
+
+def test_kat_provenance_resolves_a_published_file(tmp_path, monkeypatch, capsys):
+    results = _study(tmp_path, monkeypatch)
+    out = tmp_path / "pub"
+    assert main(["publish", str(results), str(out), "--command", "snakemake all", "--files", *FILES]) == 0
+    capsys.readouterr()
+    assert main(["provenance", str(out / FILES[0])]) == 0
+    text = capsys.readouterr().out
+    assert "rule ne_run" in text and "2 runs" in text and "0 problems" in text
+
+
+def test_evidence_selection_names_the_issue_outputs():
+    files = evidence_selection()
+    assert "report/claims.md" in files and "tables/table_A_1_vs_thesis.md" in files
+    assert "figures/figure_4_3.png" in files and "figures/figure_5_1.png" in files
+
+
+@pytest.mark.skipif(not (PUBLISHED_EVIDENCE / MANIFEST).is_file(), reason="no evidence study published yet")
+def test_published_evidence_matches_its_manifest():
+    assert check_published(PUBLISHED_EVIDENCE) == []
