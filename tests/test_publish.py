@@ -22,7 +22,8 @@ def _study(tmp_path: Path, monkeypatch) -> Path:
         run = Path(f"results/runs/ne/seed~0{seed}/generations.parquet")
         run.parent.mkdir(parents=True)
         run.write_bytes(f"run {seed}".encode())
-        record_outputs([run], "ne_run", {"method": "neat", "seed": seed}, {"ne": {"pop_size": 8}}, [], 0.0, 1.0)
+        cell = {"method": "neat", "seed": seed}
+        record_outputs([run], "ne_run", cell, {"ne": {"pop_size": 8}}, [], 0.0, 1.0)
         runs.append(str(run))
     agg = Path("results/aggregate/runs.parquet")
     agg.parent.mkdir(parents=True)

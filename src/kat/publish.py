@@ -34,6 +34,7 @@ PathLike = str | os.PathLike
 
 def evidence_selection(tables=EVIDENCE_TABLES, figures=EVIDENCE_FIGURES) -> list[str]:
     """The files :func:`publish` copies by default, relative to the results directory."""
+    from kat.analysis.figure_catalogue import file_stem
     from kat.analysis.table import table_stem
 
     files = ["report/claims.md", "report/claims.csv"]
@@ -41,7 +42,7 @@ def evidence_selection(tables=EVIDENCE_TABLES, figures=EVIDENCE_FIGURES) -> list
         stem = table_stem(t)
         files += [f"tables/{stem}.md", f"tables/{stem}.csv", f"tables/{stem}_vs_thesis.md",
                   f"tables/{stem}_vs_thesis.csv"]
-    files += [f"figures/figure_{f.replace('.', '_')}.png" for f in figures]
+    files += [f"figures/{file_stem(f)}.png" for f in figures]
     return files
 
 
