@@ -1,8 +1,9 @@
 """The learning diagnostics of docs/learning.md: ``python -m kat.ne.diagnose <experiment> [options]``.
 
 Each experiment prints its numbers; docs/learning.md quotes them with the command line. One core
-(set NUMBA_NUM_THREADS=1); the simulator regime is ``--regime released-neat`` (turnover 20) or
-``released-hyperneat`` (turnover 5), the values of the released C# programs.
+(set NUMBA_NUM_THREADS=1); the simulator regime is ``--regime study`` (the study's default: the released
+behaviours at turnover 20), or, as in the earlier experiments, ``released-neat`` (turnover 20) or
+``released-hyperneat`` (turnover 5): the released C# programs' constants with kat's own behaviours.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from kat.sim.params import SimParams
 from kat.sim.task import Task
 
 REGIMES = {
+    # the study's default (config/config.yaml): RoboCup#'s behaviours at turnover 20
+    "study": lambda: SimParams.of_regime("released", turnover_cycles=20),
     "released-neat": lambda: SimParams.released("neat"),
     "released-hyperneat": lambda: SimParams.released("hyperneat"),
     "default": SimParams,
