@@ -169,3 +169,30 @@ def test_learning_bench_runs_source_and_both_target_modes():
     assert set(table["transfer"]) == {"with", "without"} and (table["seeds"] == 2).all()
     with pytest.raises(ValueError, match="transfer"):
         LearningPlan(transfer=("sometimes",))
+
+
+def test_learning_table_from_a_workflows_results(tmp_path, capsys):
+    from kat.layout import NE_PATTERN
+    from kat.ne.learning_bench import curves_from_results, main_learning
+
+    for transfer in ("source", "bt", "nt"):
+        for seed in range(3):
+            cell = dict(method="neat", variant="ons", task="3v2" if transfer == "source" else "4v3",
+                        transfer=transfer, seed=f"{seed:02d}")
+            run = tmp_path / NE_PATTERN.format(**cell)
+            run.mkdir(parents=True)
+            rise = 0.1 if transfer == "nt" else 0.0
+            pd.DataFrame({"generation": [0, 1, 2], "max_performance": [0.3, 0.35, 0.3 + rise + 0.01 * seed],
+                          "mean_performance": 0.2, "species": 3, "mean_complexity": 20.0,
+                          "pruning": False}).to_parquet(run / "generations.parquet")
+    curves = curves_from_results(tmp_path)
+    assert set(curves["transfer"]) == {"source", "with", "without"}
+    assert curves["generation"].min() == 1 and len(curves) == 27
+    parser = argparse.ArgumentParser()
+    add_parser(parser.add_subparsers())
+    args = parser.parse_args(["learning", "--from-results", str(tmp_path)])
+    assert main_learning(args) == 0
+    out = capsys.readouterr().out
+    assert "neat       without  4v3   3" in out and "0.516" in out  # Table A.1's NEAT ONS 4v3 with transfer
+    with pytest.raises(ValueError, match="no finished NE runs"):
+        curves_from_results(tmp_path / "nothing")

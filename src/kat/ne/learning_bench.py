@@ -90,6 +90,35 @@ def run_learning(plan: LearningPlan, progress: TextIO | None = sys.stderr) -> pd
     return pd.DataFrame(rows)
 
 
+RESULT_TRANSFER = {"source": "source", "bt": "with", "nt": "without"}
+
+
+def curves_from_results(results: str | Path, variant: str = "ons") -> pd.DataFrame:
+    """The bench's curves from a workflow's finished NE runs (``results/runs/ne/...``, e.g. the study of
+    docs/learning.md §7 run by Snakemake): the same columns as :func:`run_learning` gives."""
+    import re
+
+    from kat.layout import NE_PATTERN
+
+    pattern = re.compile(NE_PATTERN.replace("{", "(?P<").replace("}", ">[^/]+)") + "/generations.parquet$")
+    rows = []
+    for path in sorted(Path(results).glob(f"runs/ne/method~*/variant~{variant}/*/*/*/generations.parquet")):
+        match = pattern.search(path.as_posix())
+        if match is None:
+            continue
+        cell = match.groupdict()
+        g = pd.read_parquet(path)
+        rows.append(pd.DataFrame({
+            "method": cell["method"], "transfer": RESULT_TRANSFER[cell["transfer"]], "task": cell["task"],
+            "seed": int(cell["seed"]), "generation": g["generation"].astype(int) + 1,
+            "max_performance": g["max_performance"], "mean_performance": g["mean_performance"],
+            "species": g["species"].astype(int), "mean_complexity": g["mean_complexity"],
+            "pruning": g["pruning"].astype(bool)}))
+    if not rows:
+        raise ValueError(f"{results}: no finished NE runs of variant {variant} under runs/ne")
+    return pd.concat(rows, ignore_index=True)
+
+
 def summarise(curves: pd.DataFrame, variant: str = "ons") -> pd.DataFrame:
     """Final-generation best (mean, sd over seeds) beside Table A.1, generation-1 best, and the one-sided
     tests of final > generation 1 across seeds."""
@@ -177,16 +206,24 @@ def plan_from_args(args) -> LearningPlan:
 
 def main_learning(args) -> int:
     """``python -m kat.bench learning``: run the plan, print the table, optionally save the curves."""
-    try:
-        plan = plan_from_args(args)
-    except ValueError as exc:
-        raise SystemExit(f"kat.bench learning: {exc}") from None
-    s = plan.settings
-    print(f"[learning] {plan.variant.upper()}, pop {s.pop_size}, {s.trials} trials, {s.source_generations} + "
-          f"{s.target_generations} generations, seeds {list(plan.seeds)}, sim {plan.sim.to_dict()}",
-          file=sys.stderr, flush=True)
-    curves = run_learning(plan)
-    table = summarise(curves, plan.variant)
+    if args.from_results:
+        try:
+            curves = curves_from_results(args.from_results, args.variant)
+        except ValueError as exc:
+            raise SystemExit(f"kat.bench learning: {exc}") from None
+        variant = args.variant
+    else:
+        try:
+            plan = plan_from_args(args)
+        except ValueError as exc:
+            raise SystemExit(f"kat.bench learning: {exc}") from None
+        s = plan.settings
+        print(f"[learning] {plan.variant.upper()}, pop {s.pop_size}, {s.trials} trials, {s.source_generations}"
+              f" + {s.target_generations} generations, seeds {list(plan.seeds)}, sim {plan.sim.to_dict()}",
+              file=sys.stderr, flush=True)
+        curves = run_learning(plan)
+        variant = plan.variant
+    table = summarise(curves, variant)
     print(format_summary(table))
     for line in transfer_effect(curves):
         print(line)
@@ -219,3 +256,5 @@ def add_parser(sub) -> None:
     p.add_argument("--set", action="append", type=setting_override("ne"),
                    help="ne setting key=value (repeatable)")
     p.add_argument("--out", default=None, help="directory for learning_curves.csv and learning_summary.csv")
+    p.add_argument("--from-results", metavar="RESULTS_DIR", default=None,
+                   help="summarise a workflow's finished NE runs instead of running (scale flags ignored)")
