@@ -218,8 +218,8 @@ def main_learning(args) -> int:
         except ValueError as exc:
             raise SystemExit(f"kat.bench learning: {exc}") from None
         s = plan.settings
-        print(f"[learning] {plan.variant.upper()}, pop {s.pop_size}, {s.trials} trials, {s.source_generations}"
-              f" + {s.target_generations} generations, seeds {list(plan.seeds)}, sim {plan.sim.to_dict()}",
+        print(f"[learning] {plan.variant.upper()}, pop {s.pop_size}, {s.trials} trials, "
+              f"{s.source_generations} + {s.target_generations} generations, seeds {list(plan.seeds)}, sim {plan.sim.to_dict()}",
               file=sys.stderr, flush=True)
         curves = run_learning(plan)
         variant = plan.variant
