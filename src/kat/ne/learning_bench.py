@@ -219,7 +219,8 @@ def main_learning(args) -> int:
             raise SystemExit(f"kat.bench learning: {exc}") from None
         s = plan.settings
         print(f"[learning] {plan.variant.upper()}, pop {s.pop_size}, {s.trials} trials, "
-              f"{s.source_generations} + {s.target_generations} generations, seeds {list(plan.seeds)}, sim {plan.sim.to_dict()}",
+              f"{s.source_generations} + {s.target_generations} generations, seeds {list(plan.seeds)}, "
+              f"sim {plan.sim.to_dict()}",
               file=sys.stderr, flush=True)
         curves = run_learning(plan)
         variant = plan.variant
