@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from kat.analysis.checks import learning_cells, learning_summary, paired_increase
+from kat.analysis.checks import (
+    learning_by_task,
+    learning_cells,
+    learning_markdown,
+    learning_summary,
+    paired_increase,
+)
 from kat.analysis.claims import claims_markdown, evaluate_claims
 from kat.analysis.data import StudyData
 from kat.analysis.stats import detectable_effect
@@ -45,6 +51,16 @@ def test_falling_runs_do_not_learn():
     assert not target["learns"].any()
     assert (target["gain"] < 0).all()
     assert "0 of 4 NE target-task cells learn" in learning_summary(cells)
+
+
+def test_pooled_per_task_check():
+    pooled = learning_by_task(_study())
+    assert list(pooled["task"]) == ["4v3", "6v5"] and pooled["learns"].all()
+    assert pooled["n"].eq(10).all()  # 1 method x 1 variant x 2 transfers x 5 seeds
+    flat = learning_by_task(_flatten_targets(_study(), drop=0.05))
+    assert not flat["learns"].any()
+    md = "\n".join(learning_markdown(learning_cells(_study()), pooled))
+    assert "| 4v3 | 10 |" in md
 
 
 def test_too_few_seeds_are_reported_as_untestable():

@@ -11,7 +11,7 @@ import pytest
 from scipy import stats as sps
 
 from kat.analysis import catalogue, claims
-from kat.analysis.checks import learning_cells
+from kat.analysis.checks import learning_by_task, learning_cells
 from kat.analysis.claims import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, evaluate_claims, verdict_of
 from kat.analysis.data import VARIANTS, StudyData
 from kat.analysis.synthetic import Effects, synthetic_study
@@ -260,7 +260,8 @@ def test_write_claims_files_and_rerun(tmp_path):
     assert {"comparison", "p", "d", "supports", "contradicts", "verdict"} <= set(evidence.columns)
     assert dict(evidence.groupby("claim")["verdict"].first()) == {c.id: c.verdict for c in result}
     before = md.read_bytes(), csv.read_bytes()
-    claims.write_claims(result, md, csv, context="ctx", learning=learning_cells(_study()))
+    claims.write_claims(result, md, csv, context="ctx", learning=learning_cells(_study()),
+                        learning_tasks=learning_by_task(_study()))
     assert (md.read_bytes(), csv.read_bytes()) == before
     assert claims.write_claims(result, tmp_path / "only.md") == [tmp_path / "only.md"]
 

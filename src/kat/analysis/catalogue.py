@@ -6,7 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from kat.analysis import claims as claims_module
-from kat.analysis.checks import learning_cells
+from kat.analysis.checks import learning_by_task, learning_cells
 from kat.analysis.data import StudyData
 from kat.analysis.labels import TARGET_TASKS
 from kat.analysis.measures import nonfinite_counts
@@ -112,4 +112,4 @@ def write_claims(
     if left_out:
         context += " Left out as NaN or infinite: " + "; ".join(f"{n} {w}" for w, n in left_out.items()) + "."
     return claims_module.write_claims(claims_module.evaluate_claims(data), markdown_path, csv_path, context,
-                                      learning_cells(data))
+                                      learning_cells(data), learning_by_task(data))

@@ -74,6 +74,22 @@ def learning_cells(data: StudyData) -> pd.DataFrame:
     return table.iloc[np.argsort(order.to_numpy(), kind="stable")].reset_index(drop=True)
 
 
+def learning_by_task(data: StudyData) -> pd.DataFrame:
+    """Per target task, every NE run of it pooled (all methods, variants, transfers and seeds): runs,
+    mean first and final best, mean gain, the paired one-sided test and whether the task's runs learn."""
+    runs = run_learning(data)
+    runs = runs[runs["transfer"] != "source"]
+    rows = []
+    for task in sorted(runs["task"].unique(), key=task_key):
+        group = runs[runs["task"] == task]
+        p, min_p = paired_increase(group["first"], group["final"])
+        rows.append({"task": task, "n": int(len(group)), "first": float(group["first"].mean()),
+                     "final": float(group["final"].mean()),
+                     "gain": float((group["final"] - group["first"]).mean()), "p": p, "min_p": min_p,
+                     "learns": bool(p < ALPHA)})
+    return pd.DataFrame(rows, columns=["task", "n", "first", "final", "gain", "p", "min_p", "learns"])
+
+
 def learning_summary(cells: pd.DataFrame) -> str:
     """One sentence: how many target cells learn, and whether the tests could tell."""
     target = cells[cells["transfer"] != "source"]
@@ -91,9 +107,16 @@ def learning_summary(cells: pd.DataFrame) -> str:
     return text
 
 
-def learning_markdown(cells: pd.DataFrame) -> list[str]:
-    """The check as Markdown lines: the summary and one row per cell."""
+def learning_markdown(cells: pd.DataFrame, by_task: pd.DataFrame | None = None) -> list[str]:
+    """The check as Markdown lines: the summary, the pooled line per target task (when given), then one
+    row per cell."""
     lines = ["## Check: does evolution learn at this scale?", "", learning_summary(cells) + ".", ""]
+    if by_task is not None and len(by_task):
+        lines += ["Every NE run of a target task pooled (all methods, variants, transfers, seeds):", "",
+                  "| task | runs | gen 1 | final | gain | p | learns |", "|---|---|---|---|---|---|---|"]
+        lines += [f"| {r.task} | {r.n} | {r.first:.3f} | {r.final:.3f} | {r.gain:+.3f} | {r.p:.3g} | "
+                  f"{'yes' if r.learns else 'no'} |" for r in by_task.itertuples(index=False)]
+        lines.append("")
     if not len(cells):
         return lines
     lines += ["| method | variant | task | transfer | n | gen 1 | final | gain | p | learns |",

@@ -354,7 +354,8 @@ def evaluate_claims(data: StudyData) -> list[Claim]:
     ]
 
 
-def claims_markdown(claims: list[Claim], context: str = "", learning: pd.DataFrame | None = None) -> str:
+def claims_markdown(claims: list[Claim], context: str = "", learning: pd.DataFrame | None = None,
+                    learning_tasks: pd.DataFrame | None = None) -> str:
     """The report: context, the verdict rules, one row per claim, the learning check (when given, see
     :mod:`kat.analysis.checks`), then each claim's comparisons with the effect size they could detect."""
     lines = ["# The thesis's headline claims at this study's scale", ""]
@@ -368,7 +369,7 @@ def claims_markdown(claims: list[Claim], context: str = "", learning: pd.DataFra
     ]
     lines += [f"| {c.statement} | **{c.verdict}** | {c.summary} | {c.source} |" for c in claims]
     if learning is not None:
-        lines += ["", *learning_markdown(learning)]
+        lines += ["", *learning_markdown(learning, learning_tasks)]
     for c in claims:
         lines += ["", f"## {c.statement}", "", f"Verdict: **{c.verdict}** — {c.summary}.", ""]
         if len(c.evidence):
@@ -385,12 +386,12 @@ def claims_markdown(claims: list[Claim], context: str = "", learning: pd.DataFra
 
 def write_claims(
     claims: list[Claim], markdown_path: str | Path, csv_path: str | Path | None = None, context: str = "",
-    learning: pd.DataFrame | None = None,
+    learning: pd.DataFrame | None = None, learning_tasks: pd.DataFrame | None = None,
 ) -> list[Path]:
     """Write the claims report (Markdown) and, optionally, every comparison behind it (CSV)."""
     written = []
     with atomic_path(markdown_path) as tmp:
-        tmp.write_text(claims_markdown(claims, context, learning))
+        tmp.write_text(claims_markdown(claims, context, learning, learning_tasks))
     written.append(Path(markdown_path))
     if csv_path is not None:
         frames = [c.evidence.assign(claim=c.id, verdict=c.verdict) for c in claims if len(c.evidence)]
