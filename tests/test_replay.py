@@ -15,7 +15,7 @@ from kat.ne.run import RunSpec, evolve, write_run
 from kat.ne.settings import NESettings
 from kat.replay import record_episode
 from kat.replay.render import frame_cycles, key_moments
-from kat.sim import evaluate
+from kat.sim import SimParams, evaluate
 
 TINY = NESettings(pop_size=8, trials=2, max_species=2, max_species_size=8)
 
@@ -46,7 +46,19 @@ def test_recording_matches_the_simulator(tiny_run):
     kickers = rec.decision_holder[rec.decision_action > 0]
     assert ((passes >= 0) & (passes < 4)).all() and (passes != kickers).all()
     moments = key_moments(rec, 5)
-    assert moments[0] == rec.decision_cycle[0] and moments[-1] == rec.hold_cycles and len(moments) <= 5
+    assert moments[0] == rec.decision_cycle[0] and moments[-1] == rec.last_cycle and len(moments) <= 5
+    assert rec.last_cycle == rec.hold_cycles  # the text regime's trace ends at the hold time
+
+
+@pytest.mark.parametrize("policy", ["hold", "random", "handcoded"])
+def test_released_regime_episodes_replay(policy):
+    params = SimParams.of_regime("released", turnover_cycles=20)
+    rec = record_episode("3v2", policy, 0, 1, params)
+    reference = evaluate("3v2", policy, 1, 0, params, first_episode=1)
+    assert rec.hold_cycles == reference.hold_cycles[0]
+    assert len(rec.decision_cycle) == reference.decisions[0]
+    # the released hold time counts the referee's last check, one cycle after the trace ends
+    assert rec.last_cycle == rec.hold_cycles - 1
 
 
 def test_frame_cycles_keep_the_end_and_the_budget():

@@ -32,9 +32,11 @@ class Recording:
     decision_action: np.ndarray
     decision_receiver: np.ndarray
     end_reason: str
+    hold_cycles: int  # the simulator's hold time (released regime: the trace's last cycle + 1)
 
     @property
-    def hold_cycles(self) -> int:
+    def last_cycle(self) -> int:
+        """The trace's last cycle (the world after the last cycle played)."""
         return len(self.trace) - 1
 
     def moment(self, cycle: int) -> tuple[int, tuple[int, int] | None]:
@@ -74,8 +76,11 @@ def record_episode(task: Task | str, policy, seed: int, episode: int, params: Si
         rows.append((env.cycle, holder, action, int(mates[action - 1]) if action > 0 else -1))
         pending = env.step(action)
     trace, result = trace_episode(task, driver.table, seed, episode, params)
-    if len(trace) - 1 != env.cycle or int(result.decisions[0]) != len(rows):
+    # the same episode both ways: same hold time and decisions (in the released regime the hold time
+    # counts the referee's last check, one more than the cycles the trace holds)
+    if int(result.hold_cycles[0]) != env.cycle or int(result.decisions[0]) != len(rows):
         raise RuntimeError("the decision-by-decision episode and its trace disagree")  # a simulator bug
     columns = np.array(rows, dtype=np.int64).reshape(-1, 4)
     return Recording(task, params, seed, episode, label or driver.name, trace, columns[:, 0],
-                     columns[:, 1], columns[:, 2], columns[:, 3], env.result()["end_reason"])
+                     columns[:, 1], columns[:, 2], columns[:, 3], env.result()["end_reason"],
+                     int(result.hold_cycles[0]))

@@ -77,7 +77,7 @@ def _end_note(rec: Recording) -> str:
 
 def _show(painter: FieldPainter, rec: Recording, cycle: int) -> None:
     holder, pass_pair = rec.moment(cycle)
-    note = _end_note(rec) if cycle == rec.hold_cycles else ""
+    note = _end_note(rec) if cycle == rec.last_cycle else ""
     painter.update(rec.trace[cycle], cycle, holder, pass_pair, note)
 
 
@@ -90,7 +90,7 @@ def write_animation(rec: Recording, path: str | Path, fps: int = 10, max_frames:
     suffix = check_animation_path(path)
     fig, painter = field_figure(rec.task.keepers, rec.task.takers, rec.params.half_width,
                                 title=f"{rec.task.name}  {rec.label}")
-    cycles = frame_cycles(rec.hold_cycles, max_frames)
+    cycles = frame_cycles(rec.last_cycle, max_frames)
     if suffix == ".gif":
         writer = animation.PillowWriter(fps=fps)
     else:
@@ -117,11 +117,11 @@ def key_moments(rec: Recording, panels: int) -> list[int]:
         picks = [int(middle[i]) for i in np.unique(np.linspace(0, len(middle) - 1, panels - 2).round()
                                                    .astype(int))]
     first = [int(cycles[0])] if len(cycles) else [0]
-    return sorted(set(first + picks + [rec.hold_cycles]))
+    return sorted(set(first + picks + [rec.last_cycle]))
 
 
 def _caption(rec: Recording, cycle: int) -> str:
-    if cycle == rec.hold_cycles:
+    if cycle == rec.last_cycle:
         return rec.end_reason.replace("_", " ")
     d = int(np.searchsorted(rec.decision_cycle, cycle, side="right")) - 1
     if d < 0 or rec.decision_cycle[d] != cycle:
