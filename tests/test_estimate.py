@@ -3,6 +3,10 @@ by ``kat estimate``, not here: it times real runs)."""
 
 from __future__ import annotations
 
+import re
+import subprocess
+import sys
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -45,6 +49,7 @@ def test_the_default_study_job_list():
     assert kinds["ne"] == len(study.ne_cells()) == 2 * 5 * 5 * 11
     assert kinds["td"] == len(study.td_cells()) == 2 * 5 * 11
     assert kinds["baselines"] == 6 and kinds["aggregate"] == 1 and kinds["analysis"] > 30
+    assert kinds["replay"] == 2 * 6  # one per NE method and task
     by_name = {j.name: j for j in jobs}
     bt = by_name["ne/hyperneat/ons/6v5/bt/03"]
     assert bt.after == ("ne/hyperneat/ons/3v2/source/03",) and bt.seconds == pytest.approx(1.0 + 8 * 0.5)
@@ -53,3 +58,25 @@ def test_the_default_study_job_list():
     total = sum(j.seconds for j in jobs)
     wall = schedule(jobs, 2)
     assert total / 2 <= wall <= total / 2 + max(j.seconds for j in jobs) + 2.0  # list scheduling bound
+
+
+def test_the_estimate_plans_the_jobs_of_the_workflow_dag(tmp_path):
+    """The estimate's jobs, per rule, are the jobs `snakemake all` would run for config/config.yaml (a
+    dry run in an empty directory, where every job is due; `all` itself runs nothing)."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    study = Study.from_config(config)
+    jobs = study_jobs(study, _flat_calibration(study, config["tasks"]), config["tasks"], 1000)
+    assert len({j.name for j in jobs}) == len(jobs)
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d",
+                           str(tmp_path), "--configfile", str(ROOT / "config" / "config.yaml"), "-n",
+                           "--quiet", "rules", "--cores", "2", "all"],
+                          capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    text = proc.stdout + proc.stderr
+    table = text[text.index("Job stats:"):].split("\n\n")[0]
+    dag = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.MULTILINE)
+           if m.group(1) not in ("total", "all")}
+    assert dict(Counter(j.rule for j in jobs)) == dag
+    by_name = {j.name: j for j in jobs}
+    assert by_name["replay/hyperneat/6v5"].after == ("aggregate",)
+    assert len(by_name["analysis/tables_index"].after) == dag["analysis_table"]

@@ -8,6 +8,8 @@ The calibration measures, in this process and at the study's own settings:
   calibration run also loads the compiled kernels, and is not counted);
 * per TD algorithm and task: the time of one learning episode, from a short run of ``--td-episodes``;
 * per task: the time of one baseline episode (the hand-coded policy);
+* one replay: recording a hand-coded episode and drawing its GIF and still strip (as ``replay.py`` does
+  for a champion, at the workflow's frame limit), plus the analysis stack's imports;
 * the fixed cost of one job (kat.overhead: a tiny NE cell in a fresh process, minus nothing: it is what
   every job pays before and after its science) and of one analysis job (importing the analysis stack).
 
@@ -50,16 +52,22 @@ class Calibration:
     baseline_episode: dict[str, float] = field(default_factory=dict)  # task
     job_overhead: float = 0.0
     analysis_job: float = 0.0
+    replay_job: float = 0.0
     seconds: float = 0.0  # the calibration's own wall time
     wall_per_cpu: float = 1.0  # the calibration's wall time per CPU second (> 1 on a loaded machine)
+
+
+# the frame limit of a replay GIF (workflow/rules/replays.smk: REPLAY_MAX_FRAMES)
+REPLAY_MAX_FRAMES = 100
 
 
 @dataclass(frozen=True)
 class Job:
     name: str
-    kind: str  # ne, td, baselines, aggregate, analysis
+    kind: str  # ne, td, baselines, aggregate, analysis, replay
     seconds: float
     after: tuple[str, ...] = ()
+    rule: str = ""  # the workflow rule that runs it (ne_run, analysis_table, ...)
 
 
 def _say(progress: TextIO | None, text: str) -> None:
@@ -118,6 +126,9 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
     cal.analysis_job = _analysis_job_cost(repeats)
     _say(progress, f"one analysis job: {cal.analysis_job:.2f} s (a fresh process importing the analysis "
                    f"stack)")
+    cal.replay_job = cal.analysis_job + _replay_cost(study)
+    _say(progress, f"one replay job: {cal.replay_job:.2f} s (an episode drawn as a GIF and a strip, plus "
+                   f"the analysis stack's imports)")
     cal.seconds = time.perf_counter() - start
     cal.wall_per_cpu = max(1.0, timed_wall / max(timed_cpu, 1e-9))
     _say(progress, f"calibration: {cal.seconds:.0f} s wall, {time.process_time() - start_cpu:.0f} CPU s in "
@@ -144,8 +155,29 @@ def _analysis_job_cost(repeats: int) -> float:
     return statistics.median(times) + _SNAKEMAKE_JOB_CPU
 
 
+def _replay_cost(study: Study) -> float:
+    """CPU seconds of what a replay job does beyond its imports: record one episode of the source task
+    (the hand-coded keepers) and write its GIF and still strip. The episode is played in the text
+    regime: recording a released-regime episode fails its trace check today (kat.replay.record), and the
+    cost measured here is the drawing, the same in both regimes."""
+    import tempfile
+
+    from kat.replay import record_episode, write_animation, write_frames
+    from kat.sim.params import SimParams
+
+    params = SimParams.of_regime("text")
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(2):  # the first pass imports matplotlib (counted in analysis_job)
+            t0 = time.process_time()
+            rec = record_episode(study.source_task, "handcoded", 0, 0, params, "calibration")
+            write_animation(rec, Path(tmp) / "replay.gif", max_frames=REPLAY_MAX_FRAMES)
+            write_frames(rec, Path(tmp) / "replay.png")
+        return time.process_time() - t0
+
+
 def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episodes: int) -> list[Job]:
-    """Every job of the study's workflow with its predicted cost and the jobs it waits for."""
+    """Every job of the study's workflow (the jobs of ``snakemake all`` but ``all`` itself) with its
+    predicted cost, the jobs it waits for and its rule."""
     from kat.analysis.catalogue import table_ids
     from kat.analysis.figures import expected_figure_files
     from kat.sim.task import Task
@@ -161,17 +193,29 @@ def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episod
             head = "/".join([kind, *(c[k] for k in keys)])
             name = f"{head}/{c['task']}/{c['transfer']}/{c['seed']}"
             after = (f"{head}/{study.source_task}/source/{c['seed']}",) if c["transfer"] == "bt" else ()
-            jobs.append(Job(name, kind, cal.job_overhead + units(c["transfer"]) * unit_cost(c), after))
+            jobs.append(Job(name, kind, cal.job_overhead + units(c["transfer"]) * unit_cost(c), after,
+                            f"{kind}_run"))
     for task in tasks:
         name = Task.parse(task).name
         jobs.append(Job(f"baselines/{name}", "baselines",
-                        cal.job_overhead + baseline_episodes * 3 * cal.baseline_episode[name]))
+                        cal.job_overhead + baseline_episodes * 3 * cal.baseline_episode[name], (),
+                        "baselines"))
     runs = tuple(j.name for j in jobs if j.kind in ("ne", "td"))
-    jobs.append(Job("aggregate", "aggregate", cal.analysis_job, runs))
-    n_analysis = len(table_ids(study.target_tasks)) + 2 + len({Path(f).stem for f in expected_figure_files(
+    jobs.append(Job("aggregate", "aggregate", cal.analysis_job, runs, "aggregate"))
+    # the analysis (workflow/rules/analysis.smk): one job per table and per figure, the tables' index
+    # (after every table) and the claims report
+    tables = [f"analysis/table/{t}" for t in table_ids(study.target_tasks)]
+    figures = sorted({Path(f).stem for f in expected_figure_files(
         list(study.target_tasks), list(study.variants), list(study.methods), list(study.algorithms))})
-    for k in range(n_analysis):
-        jobs.append(Job(f"analysis/{k}", "analysis", cal.analysis_job, ("aggregate",)))
+    jobs += [Job(t, "analysis", cal.analysis_job, ("aggregate",), "analysis_table") for t in tables]
+    jobs += [Job(f"analysis/figure/{f}", "analysis", cal.analysis_job, ("aggregate",), "analysis_figure")
+             for f in figures]
+    # a `run:` rule: it runs inside Snakemake's own process, no interpreter or imports of its own
+    jobs.append(Job("analysis/tables_index", "analysis", 0.0, tuple(tables), "analysis_tables_index"))
+    jobs.append(Job("analysis/claims", "analysis", cal.analysis_job, ("aggregate",), "analysis_claims"))
+    # workflow/rules/replays.smk: one replay per NE method and task, after the aggregate (which picks it)
+    jobs += [Job(f"replay/{method}/{task}", "replay", cal.replay_job, ("aggregate",), "replay")
+             for method in study.methods for task in (study.source_task, *study.target_tasks)]
     return jobs
 
 
