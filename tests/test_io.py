@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
-from kat.io import atomic_path, read_parquet_metadata, write_parquet
+from kat.io import atomic_path, columns_of_rows, read_parquet_metadata, write_columns, write_parquet
 
 
 def test_parquet_round_trip_with_metadata(tmp_path):
@@ -39,3 +40,19 @@ def test_artifacts_get_ordinary_file_permissions(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+def test_write_columns_writes_the_bytes_pandas_writes(tmp_path):
+    """The pandas-free writer of the NE artifacts: the same file as write_parquet of the same DataFrame
+    (schema, NaN stored as null, pandas' schema metadata, kat metadata)."""
+    rows = [{"generation": g, "mean": 0.5 * g, "novelty": float("nan") if g else 1.0, "pruning": g % 2 == 0,
+             "small": np.float32(g) / 3, "count": np.int32(g)} for g in range(4)]
+    meta = {"run": {"seed": 3}, "kat_version": "x"}
+    for metadata in (meta, None):
+        write_parquet(pd.DataFrame(rows), tmp_path / "pandas.parquet", metadata)
+        write_columns(columns_of_rows(rows), tmp_path / "columns.parquet", metadata)
+        assert (tmp_path / "pandas.parquet").read_bytes() == (tmp_path / "columns.parquet").read_bytes()
+    with pytest.raises(ValueError, match="different columns"):
+        columns_of_rows([{"a": 1}, {"b": 2}])
+    with pytest.raises(TypeError, match="only bool, integer and float"):
+        write_columns({"name": np.array(["a", "b"])}, tmp_path / "text.parquet")

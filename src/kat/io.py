@@ -6,9 +6,12 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Mapping, Sequence
 from contextlib import contextmanager
+from importlib import metadata as _metadata
 from pathlib import Path
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
@@ -40,6 +43,48 @@ def write_parquet(frame, path: str | os.PathLike, metadata: dict | None = None) 
         merged = dict(table.schema.metadata or {})
         merged[b"kat"] = json.dumps(metadata, sort_keys=True, default=str).encode()
         table = table.replace_schema_metadata(merged)
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp)
+    return Path(path)
+
+
+def columns_of_rows(rows: Sequence[Mapping]) -> dict[str, np.ndarray]:
+    """Rows (dicts with the same keys) as named columns, in the order of the first row's keys."""
+    if not rows:
+        raise ValueError("no rows to write")
+    names = list(rows[0])
+    for row in rows:
+        if list(row) != names:
+            raise ValueError(f"rows with different columns: {names} and {list(row)}")
+    return {name: np.asarray([row[name] for row in rows]) for name in names}
+
+
+def _pandas_metadata(columns: Mapping[str, np.ndarray]) -> bytes:
+    """The schema metadata pandas' own Parquet writer (pyarrow ``Table.from_pandas`` without an index)
+    adds for these numeric columns, so that pandas reads the file back exactly as it wrote it."""
+    fields = []
+    for name, values in columns.items():
+        if values.dtype.kind not in "biuf":
+            raise TypeError(f"column {name!r}: only bool, integer and float columns, not {values.dtype}")
+        fields.append({"name": name, "field_name": name, "pandas_type": values.dtype.name,
+                       "numpy_type": values.dtype.name, "metadata": None})
+    return json.dumps({"index_columns": [], "column_indexes": [], "columns": fields, "attributes": {},
+                       "creator": {"library": "pyarrow", "version": pa.__version__},
+                       "pandas_version": _metadata.version("pandas")}).encode()
+
+
+def write_columns(columns: Mapping[str, Sequence | np.ndarray], path: str | os.PathLike,
+                  metadata: dict | None = None) -> Path:
+    """Write named bool/integer/float columns as Parquet atomically, without pandas (which a workflow job
+    would otherwise import for this alone): the bytes are those :func:`write_parquet` writes for the same
+    columns as a DataFrame (tests/test_io.py checks it)."""
+    arrays = {name: np.asarray(values) for name, values in columns.items()}
+    # from_pandas: NaN is stored as null, as pandas' writer stores it
+    table = pa.table({name: pa.array(values, from_pandas=True) for name, values in arrays.items()})
+    merged = {b"pandas": _pandas_metadata(arrays)}
+    if metadata:
+        merged[b"kat"] = json.dumps(metadata, sort_keys=True, default=str).encode()
+    table = table.replace_schema_metadata(merged)
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp)
     return Path(path)

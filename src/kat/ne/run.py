@@ -16,17 +16,16 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 import neat
 import numpy as np
-import pandas as pd
 from neat.innovation import InnovationTracker
 
 import kat
 from kat.checkpoint import Checkpoint, fingerprint
 from kat.code_hash import code_hash
-from kat.io import atomic_path, write_parquet
+from kat.io import atomic_path, columns_of_rows, write_columns
 from kat.layout import CHECKPOINT_FILE
 from kat.layout import NE_ARTIFACTS as ARTIFACTS
 from kat.ne.complexity import complexity
@@ -50,6 +49,9 @@ from kat.ne.transfer import map_population
 from kat.search import NoveltyArchive
 from kat.sim.params import SimParams
 from kat.sim.task import Task
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 # [DefaultGenome] keys the settings decide for both encodings
 _SHARED_GENOME_KEYS = (
@@ -127,12 +129,37 @@ class SavedPopulation:
 
 @dataclass
 class RunResult:
+    """A run's outputs. Its tables are columns (numpy arrays), written as Parquet without pandas, which
+    a workflow job would otherwise import for this alone; ``generations``, ``timings`` and ``final`` give
+    them as DataFrames."""
+
     spec: RunSpec
-    generations: pd.DataFrame
-    timings: pd.DataFrame
-    final: pd.DataFrame
+    generation_columns: dict[str, np.ndarray]
+    timing_columns: dict[str, np.ndarray]
+    final_columns: dict[str, np.ndarray]
     population: SavedPopulation
     champion: dict
+
+    @property
+    def generations(self) -> pd.DataFrame:
+        """One row per generation (generations.parquet)."""
+        return _frame(self.generation_columns)
+
+    @property
+    def timings(self) -> pd.DataFrame:
+        """Each generation's wall time (timings.parquet)."""
+        return _frame(self.timing_columns)
+
+    @property
+    def final(self) -> pd.DataFrame:
+        """The final population as evaluated, one row per genome (population.parquet)."""
+        return _frame(self.final_columns)
+
+
+def _frame(columns: dict[str, np.ndarray]) -> pd.DataFrame:
+    import pandas as pd
+
+    return pd.DataFrame(columns)
 
 
 def genome_config_section(method: str, settings: NESettings, task: Task) -> dict:
@@ -255,23 +282,21 @@ def _result(spec: RunSpec, config, last: Evaluated, state: RunState) -> RunResul
     settings, task = spec.settings, Task.parse(spec.task)
     genomes, ev, objective, behaviours = last.genomes, last.evaluation, last.objective, last.behaviours
     sizes = [complexity(x, config.genome_config) for x in genomes]
-    final = pd.DataFrame(
-        {
-            "genome": [int(x.key) for x in genomes],
-            "objective_s": objective,
-            "performance": objective / settings.normaliser_seconds,
-            "score": np.asarray(last.scores, dtype=np.float64),
-            "passes": ev.passes,
-            "dispersion": ev.dispersion,
-            "ball_centre": ev.ball_centre,
-            "behaviour_passes": behaviours[:, 0],
-            "behaviour_dispersion": behaviours[:, 1],
-            "behaviour_ball_centre": behaviours[:, 2],
-            "nodes": [size[0] for size in sizes],
-            "connections": [size[1] for size in sizes],
-            "hidden": [size[2] for size in sizes],
-        }
-    )
+    final = {
+        "genome": np.asarray([int(x.key) for x in genomes]),
+        "objective_s": objective,
+        "performance": objective / settings.normaliser_seconds,
+        "score": np.asarray(last.scores, dtype=np.float64),
+        "passes": ev.passes,
+        "dispersion": ev.dispersion,
+        "ball_centre": ev.ball_centre,
+        "behaviour_passes": behaviours[:, 0],
+        "behaviour_dispersion": behaviours[:, 1],
+        "behaviour_ball_centre": behaviours[:, 2],
+        "nodes": np.asarray([size[0] for size in sizes]),
+        "connections": np.asarray([size[1] for size in sizes]),
+        "hidden": np.asarray([size[2] for size in sizes]),
+    }
     final["complexity"] = final["nodes"] + final["connections"]
     max_innovation, max_node = _innovation_and_node_maxima(genomes)
     saved = SavedPopulation(
@@ -298,7 +323,8 @@ def _result(spec: RunSpec, config, last: Evaluated, state: RunState) -> RunResul
             "seed": spec.seed,
         }
     )
-    return RunResult(spec, pd.DataFrame(state.rows), pd.DataFrame(state.timings), final, saved, champion)
+    return RunResult(spec, columns_of_rows(state.rows), columns_of_rows(state.timings), final, saved,
+                     champion)
 
 
 def genome_to_json(genome, genome_config) -> dict:
@@ -337,13 +363,13 @@ def write_run(result: RunResult, out_dir: str | Path, provenance: dict | None = 
     if provenance:
         meta["provenance"] = provenance  # the stable part of the workflow's record (kat.provenance)
     paths = {name: out / name for name in ARTIFACTS}
-    write_parquet(result.generations, paths["generations.parquet"], meta)
-    write_parquet(result.final, paths["population.parquet"], meta)
+    write_columns(result.generation_columns, paths["generations.parquet"], meta)
+    write_columns(result.final_columns, paths["population.parquet"], meta)
     with atomic_path(paths["population.pkl"]) as tmp:
         tmp.write_bytes(pickle.dumps(result.population, protocol=4))
     with atomic_path(paths["champion.json"]) as tmp:
         tmp.write_text(json.dumps(result.champion, indent=1, sort_keys=True) + "\n")
-    write_parquet(result.timings, paths["timings.parquet"], meta)
+    write_columns(result.timing_columns, paths["timings.parquet"], meta)
     return paths
 
 
