@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from kat.code_hash import closure, code_hash, imported_names, module_file
+from kat.code_hash import ImportCache, closure, code_hash, imported_names, module_file
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "kat"
@@ -72,3 +72,23 @@ def test_the_hash_changes_exactly_when_a_module_of_the_closure_changes(tmp_path)
     with (copy / "sim" / "physics.py").open("a") as handle:
         handle.write("\n# an edit\n")
     assert code_hash([SCRIPTS / "ne_run.py"], copy) != before["ne_run.py"]
+
+
+def test_the_on_disk_cache_of_imported_names_gives_what_parsing_gives(tmp_path):
+    cache_file = tmp_path / "cache" / "imports.json"
+    cache = ImportCache(cache_file)
+    files = sorted(PACKAGE.rglob("*.py"))[:20]
+    parsed = [imported_names(f) for f in files]
+    assert [cache.get(f, PACKAGE) for f in files] == parsed and cache.changed
+    cache.save()
+    again = ImportCache(cache_file)
+    assert [again.get(f, PACKAGE) for f in files] == parsed and not again.changed  # all read from disk
+    # a file's new bytes are parsed anew, not read from the cache
+    pkg = tmp_path / "kat"
+    (pkg / "a").mkdir(parents=True)
+    (pkg / "a" / "b.py").write_text("from kat.x import y\n")
+    assert again.get(pkg / "a" / "b.py", pkg) == {"kat.x", "kat.x.y"}
+    (pkg / "a" / "b.py").write_text("from . import c\n")
+    assert again.get(pkg / "a" / "b.py", pkg) == {"kat.a", "kat.a.c"}
+    cache_file.write_text("{not json")
+    assert ImportCache(cache_file).names == {}  # a damaged cache is an empty one

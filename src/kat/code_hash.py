@@ -6,12 +6,20 @@ the analysis jobs only, editing the simulator reruns every job, and a run's chec
 of code the run does not import. The imports are read statically (``ast``), never executed, so building
 the DAG imports nothing heavy. Every import counts, also those inside functions (lazy imports), and
 importing ``kat.a.b`` counts ``kat`` and ``kat.a`` too (their ``__init__`` runs first).
+
+Parsing is the cost (about 3 ms a module, 0.15 s for an NE run's 46, in every job that fingerprints
+its checkpoint), so each file's imported names are kept on disk, keyed by the sha256 of its place in
+the package and its bytes (and of this module: a change of the rules below starts a new cache); see
+:func:`import_cache`.
 """
 
 from __future__ import annotations
 
 import ast
 import hashlib
+import json
+import os
+import tempfile
 from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
@@ -41,7 +49,11 @@ def _package_of(path: Path, root: Path) -> list[str]:
 def imported_names(path: Path, root: Path = PACKAGE_DIR) -> set[str]:
     """Every dotted name ``path`` imports (``import a.b``, ``from a import b`` gives ``a`` and ``a.b``),
     relative imports resolved when ``path`` lies in the package."""
-    tree = ast.parse(path.read_bytes(), str(path))
+    return _parse_names(path, root, path.read_bytes())
+
+
+def _parse_names(path: Path, root: Path, data: bytes) -> set[str]:
+    tree = ast.parse(data, str(path))
     names: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -60,16 +72,59 @@ def imported_names(path: Path, root: Path = PACKAGE_DIR) -> set[str]:
     return names
 
 
-def _direct(path: Path, root: Path) -> frozenset[str]:
-    stat = path.stat()
-    return _direct_cached(path, root, stat.st_mtime_ns, stat.st_size)
+class ImportCache:
+    """:func:`imported_names` of each file version, read from and saved to a JSON file (when ``path`` is
+    None, kept in memory only). A missing or unreadable file is an empty cache: the names are parsed."""
+
+    def __init__(self, path: Path | None) -> None:
+        self.path, self.changed = path, False
+        try:
+            self.names: dict[str, list[str]] = json.loads(path.read_text()) if path else {}
+        except (OSError, ValueError):
+            self.names = {}
+
+    def get(self, path: Path, root: Path) -> set[str]:
+        data = path.read_bytes()
+        # the names depend on the bytes and, for relative imports, on the file's place in the package
+        resolved = path.resolve()
+        place = resolved.relative_to(root).as_posix() if resolved.is_relative_to(root) else "<outside>"
+        key = hashlib.sha256(f"{place}\0".encode() + data).hexdigest()
+        if key not in self.names:
+            self.names[key] = sorted(_parse_names(path, root, data))
+            self.changed = True
+        return set(self.names[key])
+
+    def save(self) -> None:
+        """Write the cache atomically if it gained entries (concurrent jobs: the last rename wins, and
+        every version of the file is correct)."""
+        if self.path is None or not self.changed:
+            return
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=".imports.", suffix=".tmp", dir=self.path.parent)
+            with os.fdopen(fd, "w") as handle:
+                json.dump(self.names, handle)
+            os.replace(tmp, self.path)
+            self.changed = False
+        except OSError:
+            pass  # a read-only cache directory costs time, not correctness
 
 
 @cache
-def _direct_cached(path: Path, root: Path, mtime_ns: int, size: int) -> frozenset[str]:
-    """The kat modules ``path`` imports itself (cached per file version)."""
+def import_cache() -> ImportCache:
+    """The process's cache of imported names: ``$KAT_CACHE_DIR`` (default ``~/.cache/kat``)
+    /imports/<hash of this module>.json; ``KAT_CACHE_DIR=`` (empty) keeps it in memory only."""
+    base = os.environ.get("KAT_CACHE_DIR", str(Path.home() / ".cache" / "kat"))
+    if not base:
+        return ImportCache(None)
+    version = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
+    return ImportCache(Path(base) / "imports" / f"{version}.json")
+
+
+def _direct(path: Path, root: Path) -> frozenset[str]:
+    """The kat modules ``path`` imports itself."""
     found = set()
-    for name in imported_names(path, root):
+    for name in import_cache().get(path, root):
         parts = name.split(".")
         # importing kat.a.b runs kat/__init__.py and kat/a/__init__.py first
         for i in range(1, len(parts) + 1):
@@ -97,6 +152,7 @@ def closure(entries: Iterable[str | Path], root: Path = PACKAGE_DIR) -> list[str
             if name not in seen:
                 seen.add(name)
                 todo.append(module_file(name, root))
+    import_cache().save()
     return sorted(seen)
 
 
