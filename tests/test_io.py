@@ -46,7 +46,7 @@ def test_write_columns_writes_the_bytes_pandas_writes(tmp_path):
     """The pandas-free writer of the NE artifacts: the same file as write_parquet of the same DataFrame
     (schema, NaN stored as null, pandas' schema metadata, kat metadata)."""
     rows = [{"generation": g, "mean": 0.5 * g, "novelty": float("nan") if g else 1.0, "pruning": g % 2 == 0,
-             "small": np.float32(g) / 3, "count": np.int32(g)} for g in range(4)]
+             "small": np.float32(g) / 3, "count": np.int32(g), "none": float("nan")} for g in range(11)]
     meta = {"run": {"seed": 3}, "kat_version": "x"}
     for metadata in (meta, None):
         write_parquet(pd.DataFrame(rows), tmp_path / "pandas.parquet", metadata)

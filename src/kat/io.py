@@ -73,15 +73,28 @@ def _pandas_metadata(columns: Mapping[str, np.ndarray]) -> bytes:
                        "pandas_version": _metadata.version("pandas")}).encode()
 
 
+def _arrow_array(values: np.ndarray) -> pa.Array:
+    """A bool/integer/float numpy column as an Arrow array, NaN as null (as pandas' writer stores it),
+    built from its buffers: ``pa.array`` would import pandas to inspect its argument."""
+    values = np.ascontiguousarray(values)
+    if values.dtype.kind == "b":
+        return pa.Array.from_buffers(pa.bool_(), len(values),
+                                     [None, pa.py_buffer(np.packbits(values, bitorder="little"))])
+    valid = ~np.isnan(values) if values.dtype.kind == "f" else np.ones(len(values), dtype=bool)
+    nulls = len(values) - int(valid.sum())
+    bitmap = pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None
+    return pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), len(values),
+                                 [bitmap, pa.py_buffer(values)], null_count=nulls)
+
+
 def write_columns(columns: Mapping[str, Sequence | np.ndarray], path: str | os.PathLike,
                   metadata: dict | None = None) -> Path:
     """Write named bool/integer/float columns as Parquet atomically, without pandas (which a workflow job
     would otherwise import for this alone): the bytes are those :func:`write_parquet` writes for the same
     columns as a DataFrame (tests/test_io.py checks it)."""
     arrays = {name: np.asarray(values) for name, values in columns.items()}
-    # from_pandas: NaN is stored as null, as pandas' writer stores it
-    table = pa.table({name: pa.array(values, from_pandas=True) for name, values in arrays.items()})
-    merged = {b"pandas": _pandas_metadata(arrays)}
+    merged = {b"pandas": _pandas_metadata(arrays)}  # checks the types first
+    table = pa.table({name: _arrow_array(values) for name, values in arrays.items()})
     if metadata:
         merged[b"kat"] = json.dumps(metadata, sort_keys=True, default=str).encode()
     table = table.replace_schema_metadata(merged)
