@@ -121,15 +121,18 @@ def import_cache() -> ImportCache:
     return ImportCache(Path(base) / "imports" / f"{version}.json")
 
 
-def _direct(path: Path, root: Path) -> frozenset[str]:
-    """The kat modules ``path`` imports itself."""
+def _direct(path: Path, root: Path, files: dict[str, Path | None]) -> frozenset[str]:
+    """The kat modules ``path`` imports itself (``files``: :func:`module_file` of the names seen so far)."""
     found = set()
     for name in import_cache().get(path, root):
         parts = name.split(".")
         # importing kat.a.b runs kat/__init__.py and kat/a/__init__.py first
         for i in range(1, len(parts) + 1):
-            if module_file(".".join(parts[:i]), root) is not None:
-                found.add(".".join(parts[:i]))
+            prefix = ".".join(parts[:i])
+            if prefix not in files:
+                files[prefix] = module_file(prefix, root)
+            if files[prefix] is not None:
+                found.add(prefix)
     return frozenset(found)
 
 
@@ -138,6 +141,7 @@ def closure(entries: Iterable[str | Path], root: Path = PACKAGE_DIR) -> list[str
     module entry is included itself, a script file is not)."""
     todo: list[Path] = []
     seen: set[str] = set()
+    files: dict[str, Path | None] = {}
     for entry in entries:
         if isinstance(entry, str) and not entry.endswith(".py"):
             seen.add(entry)
@@ -148,10 +152,10 @@ def closure(entries: Iterable[str | Path], root: Path = PACKAGE_DIR) -> list[str
         else:
             todo.append(Path(entry))
     while todo:
-        for name in _direct(todo.pop().resolve(), root):
+        for name in _direct(todo.pop().resolve(), root, files):
             if name not in seen:
                 seen.add(name)
-                todo.append(module_file(name, root))
+                todo.append(files[name])
     import_cache().save()
     return sorted(seen)
 

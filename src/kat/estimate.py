@@ -37,11 +37,6 @@ import yaml
 
 from kat.study import Study
 
-# CPU seconds of Snakemake's preamble in every `script:` job (`from snakemake import script` and unpickling
-# the job's object): measured here as 0.4-0.5 s (`python -c "from snakemake import script"`), not
-# recalibrated on every estimate
-_SNAKEMAKE_JOB_CPU = 0.45
-
 
 @dataclass
 class Calibration:
@@ -119,10 +114,10 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
     _say(progress, "baselines: " + ", ".join(f"{t} {1e6 * v:.0f} us" for t, v in cal.baseline_episode.items())
          + " per episode")
     overhead = measure(repeats, study.methods[0])
-    cal.job_overhead = overhead["job_cpu_s"] + _SNAKEMAKE_JOB_CPU
-    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s (a tiny NE cell in a fresh process "
-                   f"{overhead['job_cpu_s']:.2f} CPU s, {overhead['job_s']:.2f} s wall, plus Snakemake's "
-                   f"script preamble {_SNAKEMAKE_JOB_CPU:.2f} s)")
+    cal.job_overhead = overhead["preamble_cpu_s"]
+    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s, {overhead['preamble_s']:.2f} s wall "
+                   f"(a tiny NE cell in a fresh process under Snakemake's script preamble; "
+                   f"{overhead['job_cpu_s']:.2f} CPU s without the preamble)")
     cal.analysis_job = _analysis_job_cost(repeats)
     _say(progress, f"one analysis job: {cal.analysis_job:.2f} s (a fresh process importing the analysis "
                    f"stack)")
@@ -137,13 +132,15 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
 
 
 def _analysis_job_cost(repeats: int) -> float:
-    """CPU seconds of a fresh process that imports the analysis stack (what every analysis job pays),
-    plus Snakemake's script preamble."""
+    """CPU seconds of a fresh process that imports Snakemake's script preamble and the analysis stack
+    (what every analysis job pays)."""
     import resource
     import statistics
     import subprocess
 
-    code = "import kat.analysis.figures, kat.analysis.catalogue, kat.provenance"
+    from kat.overhead import PREAMBLE_CODE
+
+    code = PREAMBLE_CODE + "import kat.analysis.figures, kat.analysis.catalogue, kat.provenance"
     times = []
     for r in range(repeats + 1):
         usage = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -152,7 +149,7 @@ def _analysis_job_cost(repeats: int) -> float:
         usage = resource.getrusage(resource.RUSAGE_CHILDREN)
         if r:
             times.append(usage.ru_utime + usage.ru_stime - c0)
-    return statistics.median(times) + _SNAKEMAKE_JOB_CPU
+    return statistics.median(times)
 
 
 def _replay_cost(study: Study) -> float:

@@ -1,12 +1,15 @@
 """The fixed cost of one workflow job: a tiny NE cell run the way ``workflow/scripts/ne_run.py`` runs one
-(imports, the validated study, one generation of 16 genomes x 5 trials, the artifacts and their
-provenance sidecars), timed as a fresh process next to a bare ``python -c pass`` in the same run.
+(its imports, the provenance record, one generation of 16 genomes x 5 trials with checkpointing on, the
+artifacts and their sidecars), timed as fresh processes next to a bare ``python -c pass`` in the same run,
+and taken apart: what the imports, numba's first kernel call, the science and Snakemake's ``script:``
+preamble each add.
 
 Used by ``python -m kat.bench overhead`` and by ``kat estimate`` (the per-job cost of every job)."""
 
 from __future__ import annotations
 
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -15,22 +18,61 @@ import tempfile
 import time
 from pathlib import Path
 
-# what ne_run.py does, without Snakemake's object: the same imports, study, run and sidecars
+# what ne_run.py does, without Snakemake's object: the same imports, record, run, checkpoint and sidecars
+# (argv: the cell's spec and coordinates as JSON, the code hash the rule passes, the output directory)
 JOB_CODE = """
 import json, sys, time
-start = time.time()
 from pathlib import Path
+from kat.layout import NE_ARTIFACTS
+from kat.ne.run import RunSpec, run_ne, source_population
 from kat.provenance import stable_record, write_sidecar
-from kat.study import Study, run_ne_cell
-config, cell, out = json.loads(sys.argv[1]), json.loads(sys.argv[2]), Path(sys.argv[3])
-study = Study.from_config(config)
-stable = stable_record("ne_run", cell, {"ne": study.ne.to_dict(), "sim": study.sim.to_dict()}, [])
-paths = run_ne_cell(study, cell, out, None, progress=None, provenance=stable)
+spec, cell, code, out = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3], Path(sys.argv[4])
+start = time.time()
+stable = stable_record("ne_run", cell, {k: spec[k] for k in ("ne", "sim", "generations")}, [], code=code)
+out.mkdir(parents=True, exist_ok=True)
+with open(out / "job.log", "w") as log:
+    sys.stderr = log
+    run_ne(RunSpec.from_dict(spec), out, source_population(cell["transfer"], None), progress=log,
+           provenance=stable, checkpoint_every=5)
 end = time.time()
-for path in paths.values():
-    write_sidecar(path, stable, start, end)
+for name in NE_ARTIFACTS:
+    write_sidecar(out / name, stable, start, end)
 """
-IMPORT_CODE = "import kat.provenance, kat.study"
+# the imports of a Snakemake `script:` job's preamble (the unpickled object needs the same modules)
+PREAMBLE_CODE = ("import pickle; from snakemake.logging import logger; "
+                 "from snakemake.iocontainers import Snakemake\n")
+IMPORT_CODE = "import kat.layout, kat.ne.run, kat.provenance"
+# the imports, then the first call of a compiled kernel (numba's target context and one cached kernel)
+KERNEL_CODE = IMPORT_CODE + "\nfrom kat.sim import evaluate\nevaluate('3v2', 'hold', 1, 0)"
+# the job forked from a process that has run it once (what a warm job server would pay per job)
+FORK_CODE = """
+import os, resource, sys, time
+job, argv, out, repeats = sys.argv[1], sys.argv[2:5], sys.argv[5], int(sys.argv[6])
+code = compile(job, "<job>", "exec")
+
+def run(k):
+    sys.argv = ["job", *argv, f"{out}/fork{k}"]
+    exec(code, {"__name__": "__main__"})
+
+err = sys.stderr
+run("warm")
+sys.stderr = err
+cpu, wall = [], []
+for k in range(repeats):
+    t0 = time.perf_counter()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            run(k)
+        finally:
+            os._exit(0)
+    _, status, usage = os.wait4(pid, 0)
+    if status:
+        raise SystemExit(f"the forked job failed ({status})")
+    wall.append(time.perf_counter() - t0)
+    cpu.append(usage.ru_utime + usage.ru_stime)
+print(sorted(cpu)[len(cpu) // 2], sorted(wall)[len(wall) // 2])
+"""
 
 
 def tiny_config(method: str = "neat") -> dict:
@@ -48,13 +90,11 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _wall(args: list[str], cwd: Path, cpu: list[float] | None = None) -> float:
-    """Wall seconds of a fresh process; its CPU seconds are appended to ``cpu``."""
+def _run(args: list[str], cwd: Path) -> tuple[float, float, str]:
+    """(wall s, CPU s, stdout) of a fresh process."""
     start, start_cpu = time.perf_counter(), _children_cpu()
-    subprocess.run(args, cwd=cwd, check=True, stdout=subprocess.DEVNULL)
-    if cpu is not None:
-        cpu.append(_children_cpu() - start_cpu)
-    return time.perf_counter() - start
+    proc = subprocess.run(args, cwd=cwd, check=True, stdout=subprocess.PIPE, text=True)
+    return time.perf_counter() - start, _children_cpu() - start_cpu, proc.stdout
 
 
 def _checkout() -> Path:
@@ -66,45 +106,103 @@ def _checkout() -> Path:
     return Path.cwd()
 
 
-def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable) -> dict:
-    """Median wall times (s) of a bare interpreter, of importing what a job imports, and of the tiny job;
-    ``overhead_s`` is the job minus the bare interpreter; ``job_cpu_s`` the job's CPU time (what it
-    costs on an idle core: on a shared machine the wall time also holds the waiting)."""
-    cwd = _checkout()
+def _job_args(method: str) -> list[str]:
+    """The spec, cell and code hash of the tiny job, as the workflow computes them before a job starts."""
+    from kat.code_hash import code_hash
+    from kat.study import Study
+
     cell = {"method": method, "variant": "os", "task": "3v2", "transfer": "source", "seed": "00"}
-    bare, imports, job, cpu = [], [], [], []
+    spec = Study.from_config(tiny_config(method)).ne_spec(cell)
+    script = _checkout() / "workflow" / "scripts" / "ne_run.py"
+    code = code_hash([script]) if script.is_file() else code_hash(["kat.ne.run", "kat.provenance"])
+    return [json.dumps(spec), json.dumps(cell), code]
+
+
+def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable,
+            parts: bool = False) -> dict:
+    """Median wall and CPU seconds (``*_s``, ``*_cpu_s``) of fresh processes: a bare interpreter
+    (``bare``), the tiny job (``job``), the job under Snakemake's script preamble (``preamble``: what a
+    workflow job runs) and, with ``parts``, the job's imports (``imports``), those plus the first kernel
+    call (``kernel``) and the job forked from a warm process (``fork``). ``overhead_s`` is the wall of
+    the job under the preamble minus the bare one's; the CPU seconds are what it costs on an idle core
+    (on a shared machine the wall also holds the waiting)."""
+    cwd = _checkout()
+    args = _job_args(method)
+    codes = {"bare": "pass", "job": JOB_CODE, "preamble": PREAMBLE_CODE + JOB_CODE}
+    if parts:
+        codes |= {"imports": IMPORT_CODE, "kernel": KERNEL_CODE}
+    wall: dict[str, list[float]] = {k: [] for k in codes}
+    cpu: dict[str, list[float]] = {k: [] for k in codes}
     with tempfile.TemporaryDirectory() as tmp:
-        job_args = [python, "-c", JOB_CODE, json.dumps(tiny_config(method)), json.dumps(cell), ""]
         for r in range(repeats + 1):  # the first round warms the file and numba caches, not timed
-            out = Path(tmp) / f"run{r}"
-            job_args[-1] = str(out)
-            job_cpu: list[float] = []
-            times = (_wall([python, "-c", "pass"], cwd), _wall([python, "-c", IMPORT_CODE], cwd),
-                     _wall(job_args, cwd, job_cpu))
-            if not (out / "generations.parquet.prov.json").exists():
-                raise RuntimeError("the tiny job wrote no provenance sidecar")
-            if r:
-                bare.append(times[0])
-                imports.append(times[1])
-                job.append(times[2])
-                cpu.append(job_cpu[0])
-    b, i, j, c = (statistics.median(x) for x in (bare, imports, job, cpu))
-    return {"bare_s": b, "imports_s": i, "job_s": j, "overhead_s": j - b, "import_overhead_s": i - b,
-            "job_cpu_s": c}
+            for name, code in codes.items():  # interleaved: a load change hits every part alike
+                out = Path(tmp) / f"{name}{r}"
+                w, c, _ = _run([python, "-c", code, *args, str(out)], cwd)
+                if name in ("job", "preamble") and not (out / "generations.parquet.prov.json").exists():
+                    raise RuntimeError("the tiny job wrote no provenance sidecar")
+                if r:
+                    wall[name].append(w)
+                    cpu[name].append(c)
+        result = {f"{k}_s": statistics.median(v) for k, v in wall.items()}
+        result |= {f"{k}_cpu_s": statistics.median(v) for k, v in cpu.items()}
+        if parts and hasattr(os, "fork"):
+            _, _, text = _run([python, "-c", FORK_CODE, JOB_CODE, *args, tmp, str(repeats)], cwd)
+            result["fork_cpu_s"], result["fork_s"] = map(float, text.split())
+    result["overhead_s"] = result["preamble_s"] - result["bare_s"]
+    return result
 
 
-def bench_overhead(repeats: int = 5, target_s: float = 0.4, out=sys.stdout) -> dict:
-    """Print the fixed cost of one job for each NE method, against a bare interpreter."""
-    print(f"fixed cost of one workflow job (tiny NE cell: 1 generation of 16 x 5 in 3v2, artifacts and "
-          f"sidecars), median of {repeats} fresh processes", file=out)
-    print(f"{'method':<10} {'python -c pass':>15} {'imports':>8} {'job':>7} {'job - bare':>11} "
-          f"{'job CPU':>8} {'target':>7}", file=out)
+def study_job_count(config_path: Path) -> int:
+    """The jobs of ``snakemake all`` for a config (kat.estimate's job list, which matches the DAG's)."""
+    import yaml
+
+    from kat.estimate import Calibration, study_jobs
+    from kat.study import Study
+
+    config = yaml.safe_load(config_path.read_text()) or {}
+    study = Study.from_config(config)
+    tasks = list(config.get("tasks") or [study.source_task, *study.target_tasks])
+    cal = Calibration()
+    for task in (study.source_task, *study.target_tasks):
+        cal.ne_generation |= {(m, task): 0.0 for m in study.methods}
+        cal.td_episode |= {(a, task): 0.0 for a in study.algorithms}
+    cal.baseline_episode = {t: 0.0 for t in tasks}
+    return len(study_jobs(study, cal, tasks, 0))
+
+
+def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=sys.stdout) -> dict:
+    """Print the fixed cost of one job for each NE method, against a bare interpreter, taken apart; and
+    what it adds to the default study's wall time on ``cores`` cores."""
+    print(f"fixed cost of one workflow job (tiny NE cell: 1 generation of 16 x 5 in 3v2, checkpointing, "
+          f"artifacts and sidecars), median of {repeats} fresh processes per part: CPU s (wall s)", file=out)
     rows = {}
     for method in ("neat", "hyperneat"):
-        m = measure(repeats, method)
+        m = measure(repeats, method, parts=True)
+        bare = m["bare_cpu_s"]
+        m["fixed_cpu_s"] = m["preamble_cpu_s"] - bare
         rows[method] = m
-        print(f"{method:<10} {m['bare_s']:>14.3f}s {m['imports_s']:>7.3f}s {m['job_s']:>6.3f}s "
-              f"{m['overhead_s']:>10.3f}s {m['job_cpu_s']:>7.3f}s "
-              f"{'ok' if m['overhead_s'] <= target_s else '> ' + str(target_s):>7}",
-              file=out, flush=True)
+        steps = [("python -c pass", "bare", None),
+                 ("+ imports (numpy, numba, pyarrow, neat-python, kat)", "imports", "bare"),
+                 ("+ first kernel call (numba's target context, one cached kernel)", "kernel", "imports"),
+                 ("+ the tiny run, its artifacts and provenance", "job", "kernel"),
+                 ("+ Snakemake's script: preamble", "preamble", "job"),
+                 ("= one workflow job", "preamble", None)]
+        if "fork_cpu_s" in m:
+            steps.append(("(the same job forked from a warm process: a job server's cost)", "fork", None))
+        print(f"{method}:", file=out)
+        for label, key, minus in steps:
+            c, w = m[f"{key}_cpu_s"], m[f"{key}_s"]
+            if minus:
+                c, w = c - m[f"{minus}_cpu_s"], w - m[f"{minus}_s"]
+            print(f"  {label:<66} {c:>6.3f} ({w:.3f})", file=out)
+        print(f"  fixed cost (job - bare interpreter): {m['fixed_cpu_s']:.3f} CPU s ({m['overhead_s']:.3f} s "
+              f"wall), {m['preamble_cpu_s'] / bare:.0f} x the bare interpreter's CPU; target {target_s} s: "
+              f"{'met' if m['fixed_cpu_s'] <= target_s else 'not met'}", file=out, flush=True)
+    config = _checkout() / "config" / "config.yaml"
+    if config.is_file():
+        jobs = study_job_count(config)
+        fixed = statistics.mean(r["fixed_cpu_s"] for r in rows.values())
+        print(f"config/config.yaml: {jobs} jobs x {fixed:.2f} CPU s / {cores} cores = "
+              f"{jobs * fixed / cores / 60:.1f} min of the study's wall time is fixed cost", file=out)
+        rows["study"] = {"jobs": jobs, "fixed_cpu_s": fixed, "wall_s": jobs * fixed / cores}
     return rows
