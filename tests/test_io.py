@@ -46,7 +46,8 @@ def test_write_columns_writes_the_bytes_pandas_writes(tmp_path):
     """The pandas-free writer of the NE artifacts: the same file as write_parquet of the same DataFrame
     (schema, NaN stored as null, pandas' schema metadata, kat metadata)."""
     rows = [{"generation": g, "mean": 0.5 * g, "novelty": float("nan") if g else 1.0, "pruning": g % 2 == 0,
-             "small": np.float32(g) / 3, "count": np.int32(g), "none": float("nan")} for g in range(11)]
+             "small": np.float32(g) / 3, "count": np.int32(g), "none": float("nan"),
+             "task": ["3v2", "4v3", "ä"][g % 3]} for g in range(11)]
     meta = {"run": {"seed": 3}, "kat_version": "x"}
     for metadata in (meta, None):
         write_parquet(pd.DataFrame(rows), tmp_path / "pandas.parquet", metadata)
@@ -54,5 +55,5 @@ def test_write_columns_writes_the_bytes_pandas_writes(tmp_path):
         assert (tmp_path / "pandas.parquet").read_bytes() == (tmp_path / "columns.parquet").read_bytes()
     with pytest.raises(ValueError, match="different columns"):
         columns_of_rows([{"a": 1}, {"b": 2}])
-    with pytest.raises(TypeError, match="only bool, integer and float"):
-        write_columns({"name": np.array(["a", "b"])}, tmp_path / "text.parquet")
+    with pytest.raises(TypeError, match="only bool, integer, float and string"):
+        write_columns({"when": np.array(["2026-01-01"], dtype="datetime64[D]")}, tmp_path / "t.parquet")

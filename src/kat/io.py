@@ -64,19 +64,28 @@ def _pandas_metadata(columns: Mapping[str, np.ndarray]) -> bytes:
     adds for these numeric columns, so that pandas reads the file back exactly as it wrote it."""
     fields = []
     for name, values in columns.items():
-        if values.dtype.kind not in "biuf":
-            raise TypeError(f"column {name!r}: only bool, integer and float columns, not {values.dtype}")
-        fields.append({"name": name, "field_name": name, "pandas_type": values.dtype.name,
-                       "numpy_type": values.dtype.name, "metadata": None})
+        if values.dtype.kind not in "biufU":
+            raise TypeError(f"column {name!r}: only bool, integer, float and string columns, not "
+                            f"{values.dtype}")
+        # pandas >= 3 keeps text in its "str" dtype, written as Arrow large_string
+        kind = ("object", "str") if values.dtype.kind == "U" else (values.dtype.name, values.dtype.name)
+        fields.append({"name": name, "field_name": name, "pandas_type": kind[0], "numpy_type": kind[1],
+                       "metadata": None})
     return json.dumps({"index_columns": [], "column_indexes": [], "columns": fields, "attributes": {},
                        "creator": {"library": "pyarrow", "version": pa.__version__},
                        "pandas_version": _metadata.version("pandas")}).encode()
 
 
 def _arrow_array(values: np.ndarray) -> pa.Array:
-    """A bool/integer/float numpy column as an Arrow array, NaN as null (as pandas' writer stores it),
-    built from its buffers: ``pa.array`` would import pandas to inspect its argument."""
+    """A bool/integer/float/string numpy column as an Arrow array, NaN as null (as pandas' writer stores
+    it), built from its buffers: ``pa.array`` would import pandas to inspect its argument."""
     values = np.ascontiguousarray(values)
+    if values.dtype.kind == "U":
+        encoded = [str(v).encode() for v in values]
+        offsets = np.zeros(len(encoded) + 1, dtype=np.int64)
+        np.cumsum([len(b) for b in encoded], out=offsets[1:])
+        return pa.Array.from_buffers(pa.large_string(), len(encoded),
+                                     [None, pa.py_buffer(offsets), pa.py_buffer(b"".join(encoded))])
     if values.dtype.kind == "b":
         return pa.Array.from_buffers(pa.bool_(), len(values),
                                      [None, pa.py_buffer(np.packbits(values, bitorder="little"))])
@@ -89,9 +98,9 @@ def _arrow_array(values: np.ndarray) -> pa.Array:
 
 def write_columns(columns: Mapping[str, Sequence | np.ndarray], path: str | os.PathLike,
                   metadata: dict | None = None) -> Path:
-    """Write named bool/integer/float columns as Parquet atomically, without pandas (which a workflow job
-    would otherwise import for this alone): the bytes are those :func:`write_parquet` writes for the same
-    columns as a DataFrame (tests/test_io.py checks it)."""
+    """Write named bool/integer/float/string columns as Parquet atomically, without pandas (which a
+    workflow job would otherwise import for this alone): the bytes are those :func:`write_parquet` writes
+    for the same columns as a DataFrame (tests/test_io.py checks it)."""
     arrays = {name: np.asarray(values) for name, values in columns.items()}
     merged = {b"pandas": _pandas_metadata(arrays)}  # checks the types first
     table = pa.table({name: _arrow_array(values) for name, values in arrays.items()})

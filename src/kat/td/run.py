@@ -19,15 +19,14 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
-import pandas as pd
 
 import kat
 from kat.checkpoint import Checkpoint, fingerprint
 from kat.code_hash import code_hash
-from kat.io import atomic_path, write_parquet
+from kat.io import atomic_path, columns_of_rows, write_columns
 from kat.layout import CHECKPOINT_FILE, TD_ARTIFACTS
 from kat.sim.params import SimParams
 from kat.sim.state import END_CAP, END_OUT_OF_BOUNDS, END_TURNOVER
@@ -36,6 +35,9 @@ from kat.td.config import TDConfig, default_episodes
 from kat.td.learn import Learner
 from kat.td.tiles import TileCoding
 from kat.td.transfer import MAPPINGS, transfer_weights
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 LOG_FILE, WEIGHTS_FILE, RUN_FILE = TD_ARTIFACTS
 
@@ -110,10 +112,20 @@ class TDRunSpec:
 
 @dataclass(frozen=True)
 class TDResult:
+    """A TD run's outputs; its learning log is kept as columns (written without pandas, which a workflow
+    job would otherwise import for this alone), ``log`` gives it as a DataFrame."""
+
     spec: TDRunSpec
-    log: pd.DataFrame
+    log_columns: dict[str, np.ndarray]
     weights: np.ndarray
     coding: TileCoding
+
+    @property
+    def log(self) -> pd.DataFrame:
+        """One row per block of episodes (learning.parquet)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.log_columns)
 
 
 def initial_weights(spec: TDRunSpec) -> np.ndarray:
@@ -187,7 +199,7 @@ def learn_run(spec: TDRunSpec, progress: TextIO | None = sys.stderr,
         if checkpoint is not None and checkpoint.due(b + 1, n_blocks):
             checkpoint.save(key, {"weights": learner.weights.copy(), "rows": rows,
                                   "memory": [m.copy() for m in learner._memory]})
-    return TDResult(spec, pd.DataFrame(rows), learner.weights, learner.coding)
+    return TDResult(spec, columns_of_rows(rows), learner.weights, learner.coding)
 
 
 def write_run(result: TDResult, out_dir: str | Path, provenance: dict | None = None) -> dict[str, Path]:
@@ -202,7 +214,8 @@ def write_run(result: TDResult, out_dir: str | Path, provenance: dict | None = N
     }
     with atomic_path(paths[RUN_FILE]) as tmp:
         tmp.write_text(json.dumps(meta, indent=1, sort_keys=True) + "\n")
-    write_parquet(result.log, paths[LOG_FILE], meta | ({"provenance": provenance} if provenance else {}))
+    write_columns(result.log_columns, paths[LOG_FILE],
+                  meta | ({"provenance": provenance} if provenance else {}))
     return paths
 
 
