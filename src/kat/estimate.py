@@ -113,7 +113,7 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
         cal.baseline_episode[name] = (time.process_time() - t0) / (baseline_episodes * len(baseline_policies))
     _say(progress, "baselines: " + ", ".join(f"{t} {1e6 * v:.0f} us" for t, v in cal.baseline_episode.items())
          + " per episode")
-    overhead = measure(repeats, study.methods[0])
+    overhead = measure(repeats, study.methods[0], sim=study.sim.to_dict())
     cal.job_overhead = overhead["preamble_cpu_s"]
     _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s, {overhead['preamble_s']:.2f} s wall "
                    f"(a tiny NE cell in a fresh process under Snakemake's script preamble; "

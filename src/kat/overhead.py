@@ -42,8 +42,12 @@ for name in NE_ARTIFACTS:
 PREAMBLE_CODE = ("import pickle; from snakemake.logging import logger; "
                  "from snakemake.iocontainers import Snakemake\n")
 IMPORT_CODE = "import kat.layout, kat.ne.run, kat.provenance"
-# the imports, then the first call of a compiled kernel (numba's target context and one cached kernel)
-KERNEL_CODE = IMPORT_CODE + "\nfrom kat.sim import evaluate\nevaluate('3v2', 'hold', 1, 0)"
+# the imports, then numba's target context: what the first call of any compiled kernel (even one loaded
+# from the cache) sets up, registering numba's implementations (this imports scipy.linalg for BLAS)
+KERNEL_CODE = IMPORT_CODE + """
+from numba.core.registry import cpu_target
+cpu_target.target_context.refresh()
+"""
 # the job forked from a process that has run it once (what a warm job server would pay per job)
 FORK_CODE = """
 import os, resource, sys, time
@@ -75,9 +79,9 @@ print(sorted(cpu)[len(cpu) // 2], sorted(wall)[len(wall) // 2])
 """
 
 
-def tiny_config(method: str = "neat") -> dict:
-    """A study of one tiny NE cell: one generation of 16 genomes x 5 trials in 3v2."""
-    return {
+def tiny_config(method: str = "neat", sim: dict | None = None) -> dict:
+    """A study of one tiny NE cell: one generation of 16 genomes x 5 trials in 3v2 (simulator ``sim``)."""
+    return {"sim": dict(sim or {}),
         "study": {"source_task": "3v2", "target_tasks": ["4v3"], "seeds": 1, "ne_methods": [method],
                   "ne_variants": ["os"], "td_algorithms": ["sarsa"]},
         "ne": {"pop_size": 16, "trials": 5, "source_generations": 1, "target_generations": 1,
@@ -106,28 +110,29 @@ def _checkout() -> Path:
     return Path.cwd()
 
 
-def _job_args(method: str) -> list[str]:
+def _job_args(method: str, sim: dict | None) -> list[str]:
     """The spec, cell and code hash of the tiny job, as the workflow computes them before a job starts."""
     from kat.code_hash import code_hash
     from kat.study import Study
 
     cell = {"method": method, "variant": "os", "task": "3v2", "transfer": "source", "seed": "00"}
-    spec = Study.from_config(tiny_config(method)).ne_spec(cell)
+    spec = Study.from_config(tiny_config(method, sim)).ne_spec(cell)
     script = _checkout() / "workflow" / "scripts" / "ne_run.py"
     code = code_hash([script]) if script.is_file() else code_hash(["kat.ne.run", "kat.provenance"])
     return [json.dumps(spec), json.dumps(cell), code]
 
 
 def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable,
-            parts: bool = False) -> dict:
+            parts: bool = False, sim: dict | None = None) -> dict:
     """Median wall and CPU seconds (``*_s``, ``*_cpu_s``) of fresh processes: a bare interpreter
     (``bare``), the tiny job (``job``), the job under Snakemake's script preamble (``preamble``: what a
-    workflow job runs) and, with ``parts``, the job's imports (``imports``), those plus the first kernel
-    call (``kernel``) and the job forked from a warm process (``fork``). ``overhead_s`` is the wall of
+    workflow job runs) and, with ``parts``, the job's imports (``imports``), those plus numba's target
+    context (``kernel``) and the job forked from a warm process (``fork``); ``sim``: the simulator
+    parameters (default: kat.sim.SimParams'). ``overhead_s`` is the wall of
     the job under the preamble minus the bare one's; the CPU seconds are what it costs on an idle core
     (on a shared machine the wall also holds the waiting)."""
     cwd = _checkout()
-    args = _job_args(method)
+    args = _job_args(method, sim)
     codes = {"bare": "pass", "job": JOB_CODE, "preamble": PREAMBLE_CODE + JOB_CODE}
     if parts:
         codes |= {"imports": IMPORT_CODE, "kernel": KERNEL_CODE}
@@ -152,14 +157,18 @@ def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable
     return result
 
 
-def study_job_count(config_path: Path) -> int:
-    """The jobs of ``snakemake all`` for a config (kat.estimate's job list, which matches the DAG's)."""
+def _yaml(path: Path) -> dict:
     import yaml
 
+    return yaml.safe_load(path.read_text()) or {}
+
+
+def study_job_count(config_path: Path) -> int:
+    """The jobs of ``snakemake all`` for a config (kat.estimate's job list, which matches the DAG's)."""
     from kat.estimate import Calibration, study_jobs
     from kat.study import Study
 
-    config = yaml.safe_load(config_path.read_text()) or {}
+    config = _yaml(config_path)
     study = Study.from_config(config)
     tasks = list(config.get("tasks") or [study.source_task, *study.target_tasks])
     cal = Calibration()
@@ -175,16 +184,20 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
     what it adds to the default study's wall time on ``cores`` cores."""
     print(f"fixed cost of one workflow job (tiny NE cell: 1 generation of 16 x 5 in 3v2, checkpointing, "
           f"artifacts and sidecars), median of {repeats} fresh processes per part: CPU s (wall s)", file=out)
+    config_path = _checkout() / "config" / "config.yaml"
+    config = _yaml(config_path) if config_path.is_file() else {}
+    sim = config.get("sim") or {}
+    print(f"simulator: {sim or 'the defaults'} (config/config.yaml's)", file=out)
     rows = {}
     for method in ("neat", "hyperneat"):
-        m = measure(repeats, method, parts=True)
+        m = measure(repeats, method, parts=True, sim=sim)
         bare = m["bare_cpu_s"]
         m["fixed_cpu_s"] = m["preamble_cpu_s"] - bare
         rows[method] = m
         steps = [("python -c pass", "bare", None),
                  ("+ imports (numpy, numba, pyarrow, neat-python, kat)", "imports", "bare"),
-                 ("+ first kernel call (numba's target context, one cached kernel)", "kernel", "imports"),
-                 ("+ the tiny run, its artifacts and provenance", "job", "kernel"),
+                 ("+ numba's target context (set up by the first compiled call)", "kernel", "imports"),
+                 ("+ the tiny run (kernels loaded from the cache), artifacts, provenance", "job", "kernel"),
                  ("+ Snakemake's script: preamble", "preamble", "job"),
                  ("= one workflow job", "preamble", None)]
         if "fork_cpu_s" in m:
@@ -198,9 +211,8 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
         print(f"  fixed cost (job - bare interpreter): {m['fixed_cpu_s']:.3f} CPU s ({m['overhead_s']:.3f} s "
               f"wall), {m['preamble_cpu_s'] / bare:.0f} x the bare interpreter's CPU; target {target_s} s: "
               f"{'met' if m['fixed_cpu_s'] <= target_s else 'not met'}", file=out, flush=True)
-    config = _checkout() / "config" / "config.yaml"
-    if config.is_file():
-        jobs = study_job_count(config)
+    if config_path.is_file():
+        jobs = study_job_count(config_path)
         fixed = statistics.mean(r["fixed_cpu_s"] for r in rows.values())
         print(f"config/config.yaml: {jobs} jobs x {fixed:.2f} CPU s / {cores} cores = "
               f"{jobs * fixed / cores / 60:.1f} min of the study's wall time is fixed cost", file=out)
