@@ -197,7 +197,7 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
         steps = [("python -c pass", "bare", None),
                  ("+ imports (numpy, numba, pyarrow, neat-python, kat)", "imports", "bare"),
                  ("+ numba's target context (set up by the first compiled call)", "kernel", "imports"),
-                 ("+ the tiny run (kernels loaded from the cache), artifacts, provenance", "job", "kernel"),
+                 ("+ the tiny run (cached kernels), its artifacts and provenance", "job", "kernel"),
                  ("+ Snakemake's script: preamble", "preamble", "job"),
                  ("= one workflow job", "preamble", None)]
         if "fork_cpu_s" in m:
