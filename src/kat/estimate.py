@@ -154,15 +154,11 @@ def _analysis_job_cost(repeats: int) -> float:
 
 def _replay_cost(study: Study) -> float:
     """CPU seconds of what a replay job does beyond its imports: record one episode of the source task
-    (the hand-coded keepers) and write its GIF and still strip. The episode is played in the text
-    regime: recording a released-regime episode fails its trace check today (kat.replay.record), and the
-    cost measured here is the drawing, the same in both regimes."""
+    (the hand-coded keepers, in the study's simulator regime) and write its GIF and still strip."""
     import tempfile
 
     from kat.replay import record_episode, write_animation, write_frames
-    from kat.sim.params import SimParams
-
-    params = SimParams.of_regime("text")
+    params = study.sim
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(2):  # the first pass imports matplotlib (counted in analysis_job)
             t0 = time.process_time()
