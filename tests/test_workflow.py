@@ -52,6 +52,13 @@ def test_default_config_plans_every_cell(tmp_path):
                              **ANALYSIS, **REPLAYS}
 
 
+def test_levels_config_plans_only_its_ne_runs(tmp_path):
+    proc = snakemake(tmp_path, "-n", "--cores", "2", "ne_runs", config=ROOT / "config" / "levels.yaml")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    # 2 methods x ONS x 5 seeds x (1 source + 2 targets x 2 transfers)
+    assert planned(proc) == {"ne_runs": 1, "ne_run": 50}
+
+
 def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
     pytest.importorskip("snakemake_executor_plugin_slurm")
     proc = snakemake(tmp_path, "-n", "--profile", str(ROOT / "profiles" / "slurm"), "all",

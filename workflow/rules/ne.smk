@@ -28,3 +28,12 @@ rule ne_run:
         runtime=lambda wildcards: 60 if wildcards.method == "hyperneat" else 20,
     script:
         "../scripts/ne_run.py"
+
+
+# Every NE run of the study and nothing after them (e.g. the thesis-scale levels of docs/learning.md §7:
+# `snakemake --configfile config/levels.yaml ne_runs`, then `python -m kat.bench learning --from-results
+# results`).
+rule ne_runs:
+    input:
+        [f"{RESULTS}/{NE_PATTERN.format(**cell)}/generations.parquet" for cell in STUDY.ne_cells()],
+    localrule: True
