@@ -201,88 +201,117 @@ def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.nda
 
 
 # --- the players' model of their own motion ----------------------------------------------------------
+# The innermost chain (turn_towards_cs, move_step, command_to_move, called hundreds of times a cycle)
+# takes the motion parameters as a tuple of floats, passed by value: a non-inlined call with the
+# ``prm`` array would update its reference count twice per call.
+MM_KD, MM_INERTIA, MM_DECAY, MM_DASH_RATE, MM_SPEED, MM_MAXPOWER = range(6)
+Motion = tuple[float, float, float, float, float, float]
+
 
 @_jit
-def after_dash(power: float, px: float, py: float, vx: float, vy: float, ang: float,
-               prm: np.ndarray) -> tuple[float, float, float, float]:
-    """predictStateAfterDash: the players' model (acceleration not capped, speed capped)."""
-    a = power * prm[P_DASH_RATE]
-    vx += a * math.cos(ang * RAD)
-    vy += a * math.sin(ang * RAD)
-    s = math.sqrt(vx * vx + vy * vy)
-    smax = prm[P_PSPEED]
-    if s > smax:
-        vx *= smax / s
-        vy *= smax / s
+def motion(prm: np.ndarray) -> Motion:
+    """The motion model's parameters of ``prm`` (indices MM_*)."""
+    return prm[P_KD], prm[P_INERTIA], prm[P_PDECAY], prm[P_DASH_RATE], prm[P_PSPEED], prm[P_MAXPOWER]
+
+
+@_jit
+def after_dash_cs(power: float, px: float, py: float, vx: float, vy: float, c: float, s: float,
+                  mm: Motion) -> tuple[float, float, float, float]:
+    """predictStateAfterDash along a body direction of cosine ``c`` and sine ``s``: the players' model
+    (acceleration not capped, speed capped)."""
+    a = power * mm[MM_DASH_RATE]
+    vx += a * c
+    vy += a * s
+    sp = math.sqrt(vx * vx + vy * vy)
+    smax = mm[MM_SPEED]
+    if sp > smax:
+        vx *= smax / sp
+        vy *= smax / sp
     px += vx
     py += vy
-    d = prm[P_PDECAY]
+    d = mm[MM_DECAY]
     return px, py, vx * d, vy * d
 
 
 @_jit
+def after_dash(power: float, px: float, py: float, vx: float, vy: float, ang: float,
+               mm: Motion) -> tuple[float, float, float, float]:
+    """predictStateAfterDash along ``ang`` (degrees)."""
+    return after_dash_cs(power, px, py, vx, vy, math.cos(ang * RAD), math.sin(ang * RAD), mm)
+
+
+@_jit
 def after_turn(moment: float, px: float, py: float, vx: float, vy: float, ang: float,
-               prm: np.ndarray) -> tuple[float, float, float, float, float]:
+               mm: Motion) -> tuple[float, float, float, float, float]:
     """predictStateAfterTurn: the body turns by moment / (1 + inertia * speed), then the player drifts."""
-    ang = norm_deg(ang + moment / (1.0 + prm[P_INERTIA] * math.sqrt(vx * vx + vy * vy)))
-    d = prm[P_PDECAY]
+    ang = norm_deg(ang + moment / (1.0 + mm[MM_INERTIA] * math.sqrt(vx * vx + vy * vy)))
+    d = mm[MM_DECAY]
     return px + vx, py + vy, vx * d, vy * d, ang
 
 
 @_jit
 def after_command(kind: int, value: float, px: float, py: float, vx: float, vy: float, ang: float,
-                  prm: np.ndarray) -> tuple[float, float, float, float, float]:
+                  mm: Motion) -> tuple[float, float, float, float, float]:
     """predictStateAfterCommand (an illegal command counts as a dash of power 0.01)."""
     if kind == K_TURN:
-        return after_turn(value, px, py, vx, vy, ang, prm)
+        return after_turn(value, px, py, vx, vy, ang, mm)
     power = value if kind == K_DASH else 0.01
-    px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, prm)
+    px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, mm)
     return px, py, vx, vy, ang
 
 
 @_jit
 def drift(px: float, py: float, vx: float, vy: float, cycles: int, power: float, ang: float,
-          prm: np.ndarray) -> tuple[float, float, float, float]:
-    """predictPlayerPosAfterNrCycles: ``cycles`` dashes of ``power`` along ``ang``."""
+          mm: Motion) -> tuple[float, float, float, float]:
+    """predictPlayerPosAfterNrCycles: ``cycles`` dashes of ``power`` along ``ang`` (its cosine and sine
+    computed once: the same values every dash would compute)."""
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
     for _ in range(cycles):
-        px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, prm)
+        px, py, vx, vy = after_dash_cs(power, px, py, vx, vy, c, s, mm)
     return px, py, vx, vy
 
 
 @_jit
-def angle_for_turn(ang: float, speed: float, prm: np.ndarray) -> float:
-    a = ang * (1.0 + prm[P_INERTIA] * speed)
+def angle_for_turn(ang: float, speed: float, mm: Motion) -> float:
+    a = ang * (1.0 + mm[MM_INERTIA] * speed)
     return min(MAX_MOMENT, max(-MAX_MOMENT, a))
 
 
 @_jit
-def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycles: int,
-                   prm: np.ndarray) -> float:
-    """getPowerForDash: the power that covers the along-body distance in ``cycles`` (speed capped)."""
-    c = math.cos(ang * RAD)
-    s = math.sin(ang * RAD)
+def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
+                      mm: Motion) -> float:
+    """getPowerForDash given cos and sin of the body angle: the power that covers the along-body
+    distance in ``cycles`` (speed capped)."""
     along = rx * c + ry * s
     if cycles <= 0:
         cycles = 1
-    r = prm[P_PDECAY]
+    r = mm[MM_DECAY]
     acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
-    if acc > prm[P_PSPEED]:
-        acc = prm[P_PSPEED]
+    if acc > mm[MM_SPEED]:
+        acc = mm[MM_SPEED]
     acc -= vx * c + vy * s
-    power = acc / prm[P_DASH_RATE]
-    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
+    power = acc / mm[MM_DASH_RATE]
+    return min(mm[MM_MAXPOWER], max(MIN_POWER, power))
+
+
+@_jit
+def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycles: int,
+                   mm: Motion) -> float:
+    """getPowerForDash for a body angle ``ang`` (degrees)."""
+    return power_for_dash_cs(rx, ry, math.cos(ang * RAD), math.sin(ang * RAD), vx, vy, cycles, mm)
 
 
 @_njit
 def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
                     cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                    prm: np.ndarray) -> tuple[int, float, float, float]:
+                    mm: Motion) -> tuple[int, float, float, float]:
     """predictCommandTurnTowards (no backward moves, dDistBack 2.5): the first turn towards (tx, ty),
     or illegal when no turn is needed; also cos and sin of ``ang`` (degrees), which the dash that
     follows an illegal answer reuses (the same values as recomputing them)."""
-    kd = prm[P_KD]
+    kd = mm[MM_KD]
     back = 2.5
-    qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, prm)
+    qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, mm)
     c0 = math.cos(ang * RAD)
     s0 = math.sin(ang * RAD)
     # line_distance(qx, qy, ang, tx, ty) with the cosine and sine above
@@ -300,84 +329,48 @@ def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: fl
     while ((d_line > ratio * kd or (d_pred > back and abs(ang_to) > 90.0))
            and turns < 5 and abs(ang_tmp) > 7.0):
         a = norm_deg(th - ang)
-        value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
+        value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), mm)
         if turns == 0:
             first_kind = K_TURN
             first_value = value
-        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, mm)
         d_line = line_distance(qx, qy, ang, tx, ty)
         ang_to = norm_deg(th - ang)
         turns += 1
     if turns > 1 and cycles < 4 and d_pred < back:
         a = norm_deg(th + 180.0 - o_body)
-        value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), prm)
-        _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, prm)
+        value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), mm)
+        _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, mm)
         if line_distance(qx, qy, ang2, tx, ty) < 0.9 * kd:
             return K_TURN, value, c0, s0
     return first_kind, first_value, c0, s0
 
 
-@_jit
-def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                 prm: np.ndarray) -> tuple[int, float]:
-    """predictCommandTurnTowards: the command of :func:`turn_towards_cs`."""
-    kind, value, _, _ = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        prm)
-    return kind, value
-
-
-@_jit
-def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
-                      prm: np.ndarray) -> float:
-    """power_for_dash given cos and sin of the body angle."""
-    along = rx * c + ry * s
-    if cycles <= 0:
-        cycles = 1
-    r = prm[P_PDECAY]
-    acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
-    if acc > prm[P_PSPEED]:
-        acc = prm[P_PSPEED]
-    acc -= vx * c + vy * s
-    power = acc / prm[P_DASH_RATE]
-    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
-
-
 @_njit
 def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
               cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-              prm: np.ndarray) -> tuple[float, float, float, float, float]:
+              mm: Motion) -> tuple[float, float, float, float, float]:
     """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty), the body's cosine
     and sine computed once for the turn test, the dash power and the dash."""
     kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        prm)
+                                        mm)
     if kind != K_ILLEGAL:
-        return after_turn(value, px, py, vx, vy, ang, prm)
-    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, prm)
-    # after_dash(power, ...) with the same cosine and sine
-    a = power * prm[P_DASH_RATE]
-    vx += a * c
-    vy += a * s
-    sp = math.sqrt(vx * vx + vy * vy)
-    smax = prm[P_PSPEED]
-    if sp > smax:
-        vx *= smax / sp
-        vy *= smax / sp
-    px += vx
-    py += vy
-    d = prm[P_PDECAY]
-    return px, py, vx * d, vy * d, ang
+        return after_turn(value, px, py, vx, vy, ang, mm)
+    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
+    px, py, vx, vy = after_dash_cs(power, px, py, vx, vy, c, s, mm)
+    return px, py, vx, vy, ang
 
 
 @_njit
 def command_to_move(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
                     cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                    prm: np.ndarray) -> tuple[int, float]:
-    """predictCommandToMoveToPos: turn when needed, else dash."""
-    kind, value = turn_towards(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, prm)
+                    mm: Motion) -> tuple[int, float]:
+    """predictCommandToMoveToPos: turn when needed (predictCommandTurnTowards), else dash."""
+    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
+                                        mm)
     if kind != K_ILLEGAL:
         return kind, value
-    return K_DASH, power_for_dash(tx - px, ty - py, ang, vx, vy, cycles, prm)
+    return K_DASH, power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
 
 
 @_jit
@@ -418,21 +411,22 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
     ovy = world[o, VY]
     px, py, vx, vy = ox, oy, ovx, ovy
     cycles = 0
-    kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+    mm = motion(prm)
+    kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
     a = norm_deg(ang - ang_des)
     while kind == K_TURN and abs(a) > 20.0:
         cycles += 1
-        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, mm)
         if dist(tx, ty, px, py) < kd:
             return cycles
-        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
         a = norm_deg(ang - ang_des)
     if o != me:
         along = vx * math.cos(ang * RAD) + vy * math.sin(ang * RAD)
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
     guard = 0
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
         cycles += 1
         guard += 1
     return cycles
@@ -584,7 +578,7 @@ def issue_kick(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, powe
 @_jit
 def agent_pos(world: np.ndarray, i: int, cycles: int, prm: np.ndarray) -> tuple[float, float]:
     """predictAgentPos(cycles, 0): where player i drifts to without dashing."""
-    px, py, _, _ = drift(world[i, X], world[i, Y], world[i, VX], world[i, VY], cycles, 0.0, 0.0, prm)
+    px, py, _, _ = drift(world[i, X], world[i, Y], world[i, VX], world[i, VY], cycles, 0.0, 0.0, motion(prm))
     return px, py
 
 
@@ -596,7 +590,7 @@ def turn_body_to_point(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty
     a = norm_deg(theta_deg(tx - px, ty - py) - mem[i, M_BODY])
     vx = world[i, VX]
     vy = world[i, VY]
-    return angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
+    return angle_for_turn(a, math.sqrt(vx * vx + vy * vy), motion(prm))
 
 
 @_jit
@@ -604,7 +598,7 @@ def dash_to_point(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty: flo
                   prm: np.ndarray) -> float:
     """dashToPoint(pos, cycles): the dash power."""
     return power_for_dash(tx - world[i, X], ty - world[i, Y], mem[i, M_BODY], world[i, VX], world[i, VY],
-                          cycles, prm)
+                          cycles, motion(prm))
 
 
 @_jit
@@ -634,8 +628,8 @@ def move_to_pos(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty: float
     turns = 0
     while abs(a) > ang_when_turn and turns < 5:
         turns += 1
-        px, py, vx, vy, ang = after_turn(angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm), px, py, vx, vy,
-                                         ang, prm)
+        px, py, vx, vy, ang = after_turn(angle_for_turn(a, math.sqrt(vx * vx + vy * vy), motion(prm)), px, py,
+                                         vx, vy, ang, motion(prm))
         a = norm_deg(ang_to_abs - ang)
     if turns == 0:
         return K_ILLEGAL, 0.0
@@ -659,12 +653,12 @@ def collide_with_ball(world: np.ndarray, mem: np.ndarray, i: int, prm: np.ndarra
     reach = prm[P_BSIZE] + prm[P_PSIZE]
     moment = turn_body_to_point(world, mem, i, world[i, X] + 1.0, world[i, Y], 1, prm)
     px, py, _, _, _ = after_command(K_TURN, moment, world[i, X], world[i, Y], world[i, VX], world[i, VY],
-                                    mem[i, M_BODY], prm)
+                                    mem[i, M_BODY], motion(prm))
     if dist(px, py, qx, qy) < reach:
         return K_TURN, moment
     power = dash_to_point(world, mem, i, qx, qy, 1, prm)
     px, py, _, _, _ = after_command(K_DASH, power, world[i, X], world[i, Y], world[i, VX], world[i, VY],
-                                    mem[i, M_BODY], prm)
+                                    mem[i, M_BODY], motion(prm))
     if dist(px, py, qx, qy) < reach:
         return K_DASH, power
     return K_ILLEGAL, 0.0
@@ -744,20 +738,20 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
     if n_sol > 0:
         if n_sol == 2 and s2x > s1x:
             s1x, s1y = s2x, s2y
-        power = power_for_dash(s1x - mx, s1y - my, body, mvx, mvy, 1, prm)
-        qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, prm)
+        power = power_for_dash(s1x - mx, s1y - my, body, mvx, mvy, 1, motion(prm))
+        qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.95 * kd:
             d1_kind = K_DASH
             d1_val = power
         else:
-            power = power_for_dash(s2x - mx, s2y - my, body, mvx, mvy, 1, prm)
-            qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, prm)
+            power = power_for_dash(s2x - mx, s2y - my, body, mvx, mvy, 1, motion(prm))
+            qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, motion(prm))
             if dist(qx, qy, b1x, b1y) < 0.95 * kd:
                 d1_kind = K_DASH
                 d1_val = power
     if d1_kind == K_ILLEGAL:
         power = dash_to_point(world, mem, i, b1x, b1y, 1, prm)
-        qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, prm)
+        qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.95 * kd:
             d1_kind = K_DASH
             d1_val = power
@@ -769,7 +763,7 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
         t_kind = K_ILLEGAL
         t_val = 0.0
         moment = turn_body_to_point(world, mem, i, p1x + 1.0, p1y, 1, prm)
-        qx, qy, qvx, qvy, qang = after_command(K_TURN, moment, mx, my, mvx, mvy, body, prm)
+        qx, qy, qvx, qvy, qang = after_command(K_TURN, moment, mx, my, mvx, mvy, body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.8 * kd:
             t_kind = K_TURN
             t_val = moment
@@ -778,8 +772,9 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
                 f_val = moment
         if f_kind == K_ILLEGAL:
             a = norm_deg(0.0 - qang)
-            qx, qy, qvx, qvy, qang = after_turn(angle_for_turn(a, math.sqrt(qvx * qvx + qvy * qvy), prm),
-                                                qx, qy, qvx, qvy, qang, prm)
+            mm = motion(prm)
+            qx, qy, qvx, qvy, qang = after_turn(angle_for_turn(a, math.sqrt(qvx * qvx + qvy * qvy), mm),
+                                                qx, qy, qvx, qvy, qang, mm)
             if dist(qx, qy, b2x, b2y) < 0.8 * kd:
                 t_kind = K_TURN
                 t_val = moment
@@ -791,7 +786,7 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
             f_val = c_val
         if f_kind == K_ILLEGAL and abs(ang_turn) > threshold:
             power = dash_to_point(world, mem, i, mx, my, 1, prm)
-            qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, prm)
+            qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, motion(prm))
             if dist(qx, qy, b2x, b2y) < 0.8 * kd:
                 f_kind = K_DASH
                 f_val = power
@@ -838,6 +833,13 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     # no simulated cycle moves the player further than this: a dash caps the speed at player_speed_max,
     # a turn drifts by the (decaying) velocity; the margins absorb rounding
     step_bound = max(smax, math.sqrt(ovx * ovx + ovy * ovy)) * (1.0 + 1e-9) + 1e-9
+    mm = motion(prm)
+    # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
+    x1, y1, vx1, vy1 = drift(ox, oy, ovx, ovy, 1, 0.0, 0.0, mm)
+    x2, y2, vx2, vy2 = drift(x1, y1, vx1, vy1, 1, 0.0, 0.0, mm)
+    x3, y3, vx3, vy3 = drift(x2, y2, vx2, vy2, 1, 0.0, 0.0, mm)
+    x4, y4, _, _ = drift(x3, y3, vx3, vy3, 1, 0.0, 0.0, mm)
+    drifted = ((ox, oy), (x1, y1), (x2, y2), (x3, y3), (x4, y4))
     min_cycles = 100
     first = 100
     min_old = 100.0
@@ -855,7 +857,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             vbx = tx - bx
             vby = ty - by
         bx, by = tx, ty
-        qx, qy, _, _ = drift(ox, oy, ovx, ovy, min(c, 4), 0.0, 0.0, prm)
+        qx, qy = drifted[min(c, 4)]
         if dist(qx, qy, bx, by) / smax > c + kd or not in_field(bx, by, half):
             c += 1
             continue
@@ -871,7 +873,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
                 # out of reach in the cycles left: the approach ends beyond kd, which changes nothing
                 far = True
                 break
-            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
+            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, mm)
         if far:
             c += 1
             continue
@@ -897,12 +899,12 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     bx, by = predict_ball(world, mem, i, float(min_cycles), prm)
     mem[i, M_OIX] = bx
     mem[i, M_OIY] = by
-    qx, qy, _, _ = drift(ox, oy, ovx, ovy, min(min_cycles, 4), 0.0, 0.0, prm)
+    qx, qy = drifted[min(min_cycles, 4)]
     if min_cycles < 3 and close_kind != K_ILLEGAL:
         return close_kind, close_val
     if dist(qx, qy, bx, by) < 0.5:
         return K_ILLEGAL, 0.0
-    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, prm)
+    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, mm)
 
 
 @_njit
@@ -967,6 +969,10 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
         for j in range(n):
             if j != i and (world[j, X] != gx or world[j, Y] != gy):
                 cong += 1.0 / dist(world[j, X], world[j, Y], gx, gy)
+                if cong >= best:
+                    # the terms are positive and a rounded sum never falls when a term >= 0 is added:
+                    # the full sum cannot get below best either
+                    break
         if cong < best:
             blocked = False
             for t in range(n_keepers, n):
@@ -1100,7 +1106,7 @@ def hold_ball(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_l
         moment = turn_body_to_point(world, mem, i, toward_x, 0.0, 1, prm)
         qx, qy = predict_ball(world, mem, i, 1.0, prm)
         px, py, _, _, _ = after_command(K_TURN, moment, mx, my, world[i, VX], world[i, VY], mem[i, M_BODY],
-                                        prm)
+                                        motion(prm))
         if dist(px, py, qx, qy) < 0.85 * kd:
             issue_turn(world, mem, i, moment, prm)
             return
@@ -1187,7 +1193,7 @@ def pass_to(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, k: int,
     be after ``lead`` full dashes along its body, arriving at the pass end speed."""
     lead = int(prm[P_PASS_LEAD])
     tx, ty, _, _ = drift(world[k, X], world[k, Y], world[k, VX], world[k, VY], lead, PASS_DASH_POWER,
-                         mem[k, M_BODY], prm)
+                         mem[k, M_BODY], motion(prm))
     kick_to(world, acc, mem, i, tx, ty, prm[P_PASS_END], n_keepers, n, prm, rng)
 
 
