@@ -807,15 +807,43 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
 
 
 @_jit
+def reach_bounds(u: float, mm: Motion) -> np.ndarray:
+    """``r[k]``: a bound on the distance k simulated cycles (k = 0..31) can move a player whose velocity
+    now has length ``u``; r[c] - r[k] bounds cycles k+1..c of the same approach.
+
+    Why: a simulated cycle (move_step) either turns, moving the player by its velocity, or dashes with
+    |power| <= max(max_power, 100), adding at most a = that * dash_power_rate to the velocity, whose length
+    is then capped at player_speed_max; either way the velocity is then decayed. So if its length before
+    the cycle is at most u, the cycle moves the player by at most m(u) = max(u, min(speed_max, u + a)) and
+    leaves at most decay * m(u). m is non-decreasing, so the lengths u_k of the sequence started here
+    bound the player's velocity before cycle k + 1 and m(u_k) its move in that cycle, whatever the
+    commands. Rounding makes the true moves exceed these by relative errors of order 1e-15; the caller's
+    margins (relative and absolute 1e-9) cover them."""
+    a = max(mm[MM_MAXPOWER], -MIN_POWER) * mm[MM_DASH_RATE]
+    smax = mm[MM_SPEED]
+    decay = mm[MM_DECAY]
+    r = np.empty(N_PRED)
+    total = 0.0
+    r[0] = 0.0
+    for k in range(1, N_PRED):
+        m = max(u, min(smax, u + a))
+        total += m
+        r[k] = total
+        u = decay * m
+    return r
+
+
+@_jit
 def in_field(x: float, y: float, half: float) -> bool:
     return -half <= x <= half and -half <= y <= half
 
 
 @_njit
 def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind: int, close_val: float,
-                         t: int, half: float, prm: np.ndarray) -> tuple[int, float]:
+                         t: int, half: float, prm: np.ndarray, cache: np.ndarray) -> tuple[int, float]:
     """predictCommandToInterceptBall: simulate the approach to each predicted ball position, keep the
-    first reachable one (or one near the previous intercept point), and move there."""
+    first reachable one (or one near the previous intercept point), and move there (the predicted
+    ball positions come from the cycle's cache: the same values as predict_ball)."""
     kd = prm[P_KD]
     smax = prm[P_PSPEED]
     if t - mem[i, M_TLI] > 2:
@@ -830,10 +858,8 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     ovy = world[i, VY]
     obody = mem[i, M_BODY]
     nb_ = world.shape[0] - 1
-    # no simulated cycle moves the player further than this: a dash caps the speed at player_speed_max,
-    # a turn drifts by the (decaying) velocity; the margins absorb rounding
-    step_bound = max(smax, math.sqrt(ovx * ovx + ovy * ovy)) * (1.0 + 1e-9) + 1e-9
     mm = motion(prm)
+    reach = reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm)
     # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
     x1, y1, vx1, vy1 = drift(ox, oy, ovx, ovy, 1, 0.0, 0.0, mm)
     x2, y2, vx2, vy2 = drift(x1, y1, vx1, vy1, 1, 0.0, 0.0, mm)
@@ -849,7 +875,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     bx = 0.0
     by = 0.0
     while c <= 30 and c <= first + 20 and in_field(bx, by, half):
-        tx, ty = predict_ball(world, mem, i, float(c), prm)
+        _, tx, ty = cached_ball(world, mem, i, c, prm, cache)
         if c == 0:
             vbx = world[nb_, VX]
             vby = world[nb_, VY]
@@ -869,8 +895,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
         far = False
         for k in range(c):
-            if dist(px, py, bx, by) > (c - k) * step_bound + kd + 1e-9:
-                # out of reach in the cycles left: the approach ends beyond kd, which changes nothing
+            if dist(px, py, bx, by) > (reach[c] - reach[k]) * (1.0 + 1e-9) + kd + 1e-9:
+                # out of reach in the cycles left (see reach_bounds): the approach ends beyond kd,
+                # which changes nothing
                 far = True
                 break
             px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, mm)
@@ -909,12 +936,12 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
 
 @_njit
 def intercept(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp_hi: int,
-              t: int, half: float, prm: np.ndarray) -> None:
+              t: int, half: float, prm: np.ndarray, cache: np.ndarray) -> None:
     """intercept(): interceptClose, else the simulated interception; after two turns in a row, go to
     the ball's previous position instead."""
     nb_ = world.shape[0] - 1
     c_kind, c_val = intercept_close(world, mem, i, opp_lo, opp_hi, prm)
-    kind, value = command_to_intercept(world, mem, i, c_kind, c_val, t, half, prm)
+    kind, value = command_to_intercept(world, mem, i, c_kind, c_val, t, half, prm, cache)
     if kind == K_ILLEGAL:
         kind = K_TURN
         value = turn_body_to_point(world, mem, i, world[i, X] + 1.0, world[i, Y], 1, prm)
@@ -1348,7 +1375,7 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
                 hold_ball(world, acc, mem, i, n_keepers, n, KEEPER_HOLD_RATIO, 52.5, prm, rng)
         fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm, cache)
         if fastest == i:
-            intercept(world, acc, mem, i, n_keepers, n, t, half, prm)
+            intercept(world, acc, mem, i, n_keepers, n, t, half, prm, cache)
             continue
         mem[i, M_TURNS] = 0.0
         cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
@@ -1398,13 +1425,13 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
             if rank >= 2:
                 with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm, cache)
                 if not mark_most_open(world, acc, mem, j, n_keepers, with_ball, prm):
-                    intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
+                    intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
                 continue
         if d_opp < d_team and closest != j and d_team < kd:
             qx, qy = predict_ball(world, mem, j, 1.0, prm)
             issue_turn(world, mem, j, turn_body_to_point(world, mem, j, qx, qy, 1, prm), prm)
             continue
-        intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
+        intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
 
 
 @_njit
