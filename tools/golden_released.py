@@ -1,5 +1,6 @@
-"""Golden-file check of the released kernel: sha256 digests of many evaluations, to prove a speed-up
-changes no result (hold cycles, passes, decisions, end reasons, the float sums, traced world states).
+"""Golden-file check of the released kernel (and of the text regime's episodes): sha256 digests of many
+evaluations, to prove a speed-up changes no result (hold cycles, passes, decisions, end reasons, the
+float sums, traced world states).
 
     python tools/golden_released.py write golden.json   # before a change
     python tools/golden_released.py check golden.json   # after it: exit status 1 on any difference
@@ -83,6 +84,10 @@ def digests() -> dict[str, str]:
                 out[f"t{turnover}/{name}/{policy}"] = _result_digest(r)
             trace, r = trace_episode(name, "random", SEED, 3, params)
             out[f"t{turnover}/{name}/trace"] = _digest(trace) + "/" + _result_digest(r)
+    for name in THESIS_TASKS:
+        # the text regime shares the episode set-up and the noise helpers
+        for policy in ("random", "handcoded"):
+            out[f"text/{name}/{policy}"] = _result_digest(evaluate(name, policy, 100, SEED))
     params = SimParams.of_regime("released", turnover_cycles=20)
     for name in ("3v2", "6v5"):
         task = Task.parse(name)

@@ -77,12 +77,12 @@ def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
     grid plus a congestion row (n + 1, 25), GetOpen work space (5 + 2 (n + 1), 25) and a player order
     (n,). Rows 5..5+n of the GetOpen work space hold the released regime's per-player memory (carried
     from cycle to cycle within an episode), the next n + 1 rows its collision work space, the last
-    CACHE_ROWS its per-cycle prediction cache."""
+    CACHE_ROWS + n + 1 its per-cycle prediction cache."""
     tables = np.zeros((2, int(prm[P_HORIZON])))
     prediction_tables(prm, tables)
     return (tables, np.zeros(n_players, dtype=np.int64), np.zeros((n_players + 1, 2)),
             np.zeros((n_players + 1, N_GRID), dtype=np.float32),
-            np.zeros((5 + 2 * (n_players + 1) + CACHE_ROWS, N_GRID)),
+            np.zeros((5 + 2 * (n_players + 1) + CACHE_ROWS + n_players + 1, N_GRID)),
             np.zeros(n_players, dtype=np.int64))
 
 

@@ -96,6 +96,9 @@ SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C#
 N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
+# After them, GetOpen's inverse distances of this cycle: row CACHE_ROWS + j, column g holds
+# 1 / dist(player j, grid point g) (0 where they coincide), filled at the first get_open of a cycle
+# (flag: column 0 of row CACHE_ROWS + n); every keeper's congestion sums the same values.
 CACHE_OK = 2
 CACHE_OTHER = 3
 
@@ -182,6 +185,7 @@ def clear_cache(cache: np.ndarray) -> None:
     """Forget the previous cycle's predictions."""
     for r in range(N_MODES * N_PRED):
         cache[2 * r, CACHE_OK] = 0.0
+    cache[cache.shape[0] - 1, 0] = 0.0
 
 
 @_jit
@@ -981,11 +985,19 @@ def in_cone_released(sx: float, sy: float, ex: float, ey: float, ox: float, oy: 
 
 @_njit
 def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keepers: int, fx: float,
-             fy: float, prm: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray) -> None:
+             fy: float, prm: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """getOpenForPassFromInRectangle: the least congested grid point with no taker in the pass cone
     from (fx, fy), ((0, 0) if none); within 1.5 m of it face the ball, else moveToPos(point, 15)."""
     n = world.shape[0] - 1
     ratio = prm[P_CONE]
+    if cache[CACHE_ROWS + n, 0] == 0.0:
+        for j in range(n):
+            for g in range(grid_x.shape[0]):
+                if world[j, X] != grid_x[g] or world[j, Y] != grid_y[g]:
+                    cache[CACHE_ROWS + j, g] = 1.0 / dist(world[j, X], world[j, Y], grid_x[g], grid_y[g])
+                else:
+                    cache[CACHE_ROWS + j, g] = 0.0
+        cache[CACHE_ROWS + n, 0] = 1.0
     best = 1000.0
     tx = 0.0
     ty = 0.0
@@ -994,8 +1006,9 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
         gy = grid_y[g]
         cong = 0.0
         for j in range(n):
-            if j != i and (world[j, X] != gx or world[j, Y] != gy):
-                cong += 1.0 / dist(world[j, X], world[j, Y], gx, gy)
+            if j != i:
+                # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
+                cong += cache[CACHE_ROWS + j, g]
                 if cong >= best:
                     # the terms are positive and a rounded sum never falls when a term >= 0 is added:
                     # the full sum cannot get below best either
@@ -1381,7 +1394,7 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
         cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
         fx, fy = predict_ball(world, mem, i, float(cycles), prm)
         if mem[i, M_DONE] == 0.0:
-            get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y)
+            get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y, cache)
 
 
 @_njit
@@ -1543,7 +1556,8 @@ def released_commands(world: np.ndarray, counters: np.ndarray, n_keepers: int, p
                       rng: np.ndarray, acc: np.ndarray, mem: np.ndarray, holder: int, target: int,
                       half: float, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold);
-    ``cache`` (CACHE_ROWS, >= CACHE_OTHER + n) is the prediction cache's work space."""
+    ``cache`` (CACHE_ROWS + n + 1, >= max(CACHE_OTHER + n, grid points)) is the per-cycle cache's work
+    space."""
     if counters[C_CYCLE] == 0:
         start_memory(world, mem)
     observe(world, mem)
