@@ -87,6 +87,33 @@ def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
 
 
 @_jit
+def place_takers_and_ball(world: np.ndarray, rng: np.ndarray, n_keepers: int, prm: np.ndarray) -> None:
+    """Both regimes' start: takers 0-3 m from the fourth corner (outside the field in x with taker_start
+    "outside"), the ball 4 m in from the first keeper's corner."""
+    half = prm[P_HALF]
+    n = world.shape[0] - 1
+    outside = prm[P_TAKER_START] != 0.0
+    for j in range(n_keepers, n):
+        u = rng_uniform(rng, 0.0, 3.0)
+        world[j, X] = -half - u if outside else -half + u
+        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
+    world[n, X] = -half + 4.0
+    world[n, Y] = -half + 4.0
+
+
+@_jit
+def clear_counters(counters: np.ndarray, sums: np.ndarray) -> None:
+    """An episode's counters and sums at its start (no holder, pass or control yet)."""
+    counters[:] = 0
+    counters[C_PASS_KICKER] = -1
+    counters[C_PASS_TARGET] = -1
+    counters[C_PASS_CYCLE] = -1
+    counters[C_HOLDER] = -1
+    counters[C_CONTROL] = -1
+    sums[:] = 0.0
+
+
+@_jit
 def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.ndarray, n_keepers: int,
           prm: np.ndarray) -> None:
     """Start an episode: keepers in three corners (+ extra keepers near the centre), takers in the
@@ -110,13 +137,7 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
     for i in range(3, n_keepers):
         world[i, X] = rng_uniform(rng, -1.0, 1.0)
         world[i, Y] = rng_uniform(rng, -1.0, 1.0)
-    outside = prm[P_TAKER_START] != 0.0
-    for j in range(n_keepers, n):
-        u = rng_uniform(rng, 0.0, 3.0)
-        world[j, X] = -half - u if outside else -half + u
-        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
-    world[n, X] = -half + 4.0
-    world[n, Y] = -half + 4.0
+    place_takers_and_ball(world, rng, n_keepers, prm)
     world[n, VX] = 0.0
     world[n, VY] = 0.0
     world[n, BX] = 0.0
@@ -133,13 +154,7 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
         else:
             world[i, BX] = 1.0
             world[i, BY] = 0.0
-    counters[:] = 0
-    counters[C_PASS_KICKER] = -1
-    counters[C_PASS_TARGET] = -1
-    counters[C_PASS_CYCLE] = -1
-    counters[C_HOLDER] = -1
-    counters[C_CONTROL] = -1
-    sums[:] = 0.0
+    clear_counters(counters, sums)
 
 
 @_jit
@@ -166,26 +181,14 @@ def reset_released(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rn
         else:
             world[i, X] = rng_uniform(rng, -1.0, 1.0)
             world[i, Y] = rng_uniform(rng, -1.0, 1.0)
-    outside = prm[P_TAKER_START] != 0.0
-    for j in range(n_keepers, n):
-        u = rng_uniform(rng, 0.0, 3.0)
-        world[j, X] = -half - u if outside else -half + u
-        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
-    world[n, X] = -half + 4.0
-    world[n, Y] = -half + 4.0
+    place_takers_and_ball(world, rng, n_keepers, prm)
     for k in range(n + 1):
         world[k, VX] = 0.0
         world[k, VY] = 0.0
     world[n, BX] = 0.0
     world[n, BY] = 0.0
     random_bodies(world, rng)
-    counters[:] = 0
-    counters[C_PASS_KICKER] = -1
-    counters[C_PASS_TARGET] = -1
-    counters[C_PASS_CYCLE] = -1
-    counters[C_HOLDER] = -1
-    counters[C_CONTROL] = -1
-    sums[:] = 0.0
+    clear_counters(counters, sums)
 
 
 @_jit

@@ -39,15 +39,22 @@ _jit = nb.njit(cache=True, nogil=True, inline="always")
 
 
 @_jit
-def disc_noise(rng: np.ndarray, r: float) -> tuple[float, float]:
-    """A vector of length U(0, r) in a uniform direction (no trigonometry: rejection in the square)."""
-    length = rng_uniform(rng, 0.0, r)
+def disc_point(rng: np.ndarray) -> tuple[float, float, float]:
+    """A point (u1, u2) uniform in the unit disc without its centre (rejection in the square) and
+    u1^2 + u2^2: (u1, u2) / sqrt of that is a uniform direction, with no trigonometry."""
     while True:
         u1 = rng_uniform(rng, -1.0, 1.0)
         u2 = rng_uniform(rng, -1.0, 1.0)
         s = u1 * u1 + u2 * u2
         if 0.0 < s <= 1.0:
-            break
+            return u1, u2, s
+
+
+@_jit
+def disc_noise(rng: np.ndarray, r: float) -> tuple[float, float]:
+    """A vector of length U(0, r) in a uniform direction."""
+    length = rng_uniform(rng, 0.0, r)
+    u1, u2, s = disc_point(rng)
     scale = length / math.sqrt(s)
     return u1 * scale, u2 * scale
 

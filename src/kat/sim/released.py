@@ -18,7 +18,6 @@ import math
 import numba as nb
 import numpy as np
 
-from kat.rng import rng_uniform
 from kat.sim.params import (
     P_BACCEL,
     P_BDECAY,
@@ -46,7 +45,7 @@ from kat.sim.params import (
     P_PSIZE,
     P_PSPEED,
 )
-from kat.sim.physics import disc_noise
+from kat.sim.physics import disc_noise, disc_point
 from kat.sim.state import BX, BY, C_CYCLE, VX, VY, X, Y
 
 _jit = nb.njit(cache=True, nogil=True, inline="always")
@@ -181,6 +180,20 @@ def ball_mode(mem: np.ndarray, i: int, cycles: int) -> int:
 
 
 @_jit
+def mode_velocity(world: np.ndarray, mem: np.ndarray, mode: int) -> tuple[float, float]:
+    """The velocity ball_velocity_for returns in ``mode`` (see :func:`ball_mode`)."""
+    if mode == 0:
+        nb_ = world.shape[0] - 1
+        return world[nb_, VX], world[nb_, VY]
+    if mode == 1:
+        n = mem.shape[0] - 1
+        count = int(mem[n, R_COUNT])
+        return ((mem[n, R_X + count - 1] - mem[n, R_X]) / (count - 1),
+                (mem[n, R_Y + count - 1] - mem[n, R_Y]) / (count - 1))
+    return 0.0, 0.0
+
+
+@_jit
 def clear_cache(cache: np.ndarray) -> None:
     """Forget the previous cycle's predictions."""
     for r in range(N_MODES * N_PRED):
@@ -202,6 +215,39 @@ def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.nda
             cache[row, CACHE_OTHER + o] = -1.0
             cache[row + 1, o] = -1.0
     return row, cache[row, 0], cache[row, 1]
+
+
+@_njit
+def fill_ball_rows(world: np.ndarray, mem: np.ndarray, me: int, prm: np.ndarray, cache: np.ndarray) -> int:
+    """Fill every cache row player ``me`` can look up this cycle (c = 0..N_PRED-1); returns the mode
+    of its predictions for c >= 3 (see :func:`ball_row`). One call before a loop that then reads the
+    cache directly: an array passed to a function in a loop costs reference-count updates at each
+    iteration, even when inlined."""
+    mode = ball_mode(mem, me, 3)
+    v0x, v0y = mode_velocity(world, mem, 0)
+    vx, vy = mode_velocity(world, mem, mode)
+    nb_ = world.shape[0] - 1
+    decay = prm[P_BDECAY]
+    for c in range(N_PRED):
+        row = ball_row(mode, c)
+        if cache[row, CACHE_OK] == 0.0:
+            # predict_ball(me, c), operation for operation
+            ux, uy = (v0x, v0y) if c < 3 else (vx, vy)
+            g = (1.0 - math.pow(decay, float(c))) / (1.0 - decay)
+            cache[row, 0] = world[nb_, X] + ux * g
+            cache[row, 1] = world[nb_, Y] + uy * g
+            cache[row, CACHE_OK] = 1.0
+            for o in range(nb_):
+                cache[row, CACHE_OTHER + o] = -1.0
+                cache[row + 1, o] = -1.0
+    return mode
+
+
+@_jit
+def ball_row(mode: int, c: int) -> int:
+    """The cache row of predict_ball(me, c) for a player whose mode for c >= 3 is ``mode`` (c < 3
+    always extrapolates the current velocity)."""
+    return 2 * ((0 if c < 3 else mode) * N_PRED + c)
 
 
 # --- the players' model of their own motion ----------------------------------------------------------
@@ -226,11 +272,14 @@ def after_dash_cs(power: float, px: float, py: float, vx: float, vy: float, c: f
     a = power * mm[MM_DASH_RATE]
     vx += a * c
     vy += a * s
-    sp = math.sqrt(vx * vx + vy * vy)
+    sq = vx * vx + vy * vy
     smax = mm[MM_SPEED]
-    if sp > smax:
-        vx *= smax / sp
-        vy *= smax / sp
+    # below this the root is below smax (it is monotone and the margin dwarfs its rounding): skip it
+    if sq > smax * smax * (1.0 - 1e-9):
+        sp = math.sqrt(sq)
+        if sp > smax:
+            vx *= smax / sp
+            vy *= smax / sp
     px += vx
     py += vy
     d = mm[MM_DECAY]
@@ -308,28 +357,31 @@ def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycle
 
 @_njit
 def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                    mm: Motion) -> tuple[int, float, float, float]:
+                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float, c0: float, s0: float,
+                    mm: Motion) -> tuple[int, float]:
     """predictCommandTurnTowards (no backward moves, dDistBack 2.5): the first turn towards (tx, ty),
-    or illegal when no turn is needed; also cos and sin of ``ang`` (degrees), which the dash that
-    follows an illegal answer reuses (the same values as recomputing them)."""
+    or illegal when no turn is needed; ``c0``, ``s0`` are cos and sin of ``ang`` (degrees)."""
     kd = mm[MM_KD]
     back = 2.5
     qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, mm)
-    c0 = math.cos(ang * RAD)
-    s0 = math.sin(ang * RAD)
-    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine above
+    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine given
     d_line = abs((tx - qx) * s0 - (ty - qy) * c0)
+    d_pos = dist(px, py, tx, ty)
+    ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
+    d_pred = dist(qx, qy, tx, ty)
+    # The loop below starts only if d_line > ratio * kd or (d_pred > back and |ang_to| > 90); without a
+    # turn the answer is illegal. So when d_line is small the direction (an atan2) is needed only if
+    # d_pred > back, and then not if the target lies clearly ahead: a dot product of at least 1e-6
+    # d_pred puts it more than 5e-5 degrees inside 90, far beyond the rounding of ang_to.
+    if d_line <= ratio * kd and (d_pred <= back or (tx - qx) * c0 + (ty - qy) * s0 >= 1e-6 * d_pred):
+        return K_ILLEGAL, 0.0
     # the direction to the target from q: fixed while the loop below turns
     th = theta_deg(tx - qx, ty - qy)
     ang_to = norm_deg(th - ang)
-    d_pos = dist(px, py, tx, ty)
-    ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
     ang_tmp = ang_to
     turns = 0
     first_kind = K_ILLEGAL
     first_value = 0.0
-    d_pred = dist(qx, qy, tx, ty)
     while ((d_line > ratio * kd or (d_pred > back and abs(ang_to) > 90.0))
            and turns < 5 and abs(ang_tmp) > 7.0):
         a = norm_deg(th - ang)
@@ -346,23 +398,25 @@ def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: fl
         value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), mm)
         _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, mm)
         if line_distance(qx, qy, ang2, tx, ty) < 0.9 * kd:
-            return K_TURN, value, c0, s0
-    return first_kind, first_value, c0, s0
+            return K_TURN, value
+    return first_kind, first_value
 
 
 @_njit
 def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-              cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-              mm: Motion) -> tuple[float, float, float, float, float]:
-    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty), the body's cosine
-    and sine computed once for the turn test, the dash power and the dash."""
-    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        mm)
+              cycles: int, px: float, py: float, vx: float, vy: float, ang: float, c: float, s: float,
+              mm: Motion) -> tuple[float, float, float, float, float, float, float]:
+    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty). ``c``, ``s`` are
+    cos and sin of the body angle ``ang`` (degrees), returned for the new angle: they change only when
+    the cycle turns, so a simulated approach computes them once per turn (the same values)."""
+    kind, value = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, c, s,
+                                  mm)
     if kind != K_ILLEGAL:
-        return after_turn(value, px, py, vx, vy, ang, mm)
+        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, mm)
+        return px, py, vx, vy, ang, math.cos(ang * RAD), math.sin(ang * RAD)
     power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
     px, py, vx, vy = after_dash_cs(power, px, py, vx, vy, c, s, mm)
-    return px, py, vx, vy, ang
+    return px, py, vx, vy, ang, c, s
 
 
 @_njit
@@ -370,8 +424,10 @@ def command_to_move(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: fl
                     cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
                     mm: Motion) -> tuple[int, float]:
     """predictCommandToMoveToPos: turn when needed (predictCommandTurnTowards), else dash."""
-    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        mm)
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
+    kind, value = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, c, s,
+                                  mm)
     if kind != K_ILLEGAL:
         return kind, value
     return K_DASH, power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
@@ -429,24 +485,28 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
         along = vx * math.cos(ang * RAD) + vy * math.sin(ang * RAD)
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
     guard = 0
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
+        px, py, vx, vy, ang, c, s = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy,
+                                              ang, c, s, mm)
         cycles += 1
         guard += 1
     return cycles
 
 
-@_jit
-def cached_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
-                  prm: np.ndarray, cache: np.ndarray) -> int:
-    """cycles_to_point(o, me, point) for the point of cache row ``row``, computed once per cycle."""
-    r = row + 1 if o == me else row
-    col = o if o == me else CACHE_OTHER + o
-    v = cache[r, col]
-    if v < 0.0:
-        v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
-        cache[r, col] = v
-    return int(v)
+@_njit
+def fill_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
+                prm: np.ndarray, cache: np.ndarray) -> float:
+    """cycles_to_point(o, me, point) for the point of cache row ``row``, stored in the cache; callers
+    read it there first (``cache[row + 1, o]`` when o == me, else ``cache[row, CACHE_OTHER + o]``; -1:
+    not computed this cycle)."""
+    v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
+    if o == me:
+        cache[row + 1, o] = v
+    else:
+        cache[row, CACHE_OTHER + o] = v
+    return v
 
 
 @_njit
@@ -455,17 +515,23 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     """getFastestInSetTo(set, ball): (the player of lo..hi-1 first at the ball as ``me`` predicts it,
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
+    mode = fill_ball_rows(world, mem, me, prm, cache)
     min_cycles = 100
     fastest = -1
     cycles = -1
     while cycles < min_cycles and cycles <= 30:
         cycles += 1
         min_cycles = 100
-        row, bx, by = cached_ball(world, mem, me, cycles, prm, cache)
+        row = ball_row(mode, cycles)
+        bx = cache[row, 0]
+        by = cache[row, 1]
         for p in range(lo, hi):
             d = dist(world[p, X], world[p, Y], bx, by) / smax
             if d < min_cycles and d < cycles + 1:
-                c = cached_cycles(world, mem, p, me, row, bx, by, prm, cache)
+                v = cache[row + 1, p] if p == me else cache[row, CACHE_OTHER + p]
+                if v < 0.0:
+                    v = fill_cycles(world, mem, p, me, row, bx, by, prm, cache)
+                c = int(v)
                 if c < min_cycles:
                     min_cycles = c
                     fastest = p
@@ -485,6 +551,10 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     bvy = world[nb_, VY]
     if math.sqrt(bvx * bvx + bvy * bvy) < 0.01 or mem[me, M_CHG] > 1:
         return cycles_to_point(world, mem, o, me, bx0, by0, prm)
+    mode = fill_ball_rows(world, mem, me, prm, cache)
+    ox = world[o, X]
+    oy = world[o, Y]
+    smax = prm[P_PSPEED]
     cycles = 0
     to_obj = 100
     qx, qy = bx0, by0
@@ -492,9 +562,14 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     while cycles <= to_obj and cycles < 30 and dist(qx, qy, prev_x, prev_y) > 10e-3:
         cycles += 1
         prev_x, prev_y = qx, qy
-        row, qx, qy = cached_ball(world, mem, me, cycles, prm, cache)
-        if dist(qx, qy, world[o, X], world[o, Y]) / prm[P_PSPEED] < cycles + 1:
-            to_obj = cached_cycles(world, mem, o, me, row, qx, qy, prm, cache)
+        row = ball_row(mode, cycles)
+        qx = cache[row, 0]
+        qy = cache[row, 1]
+        if dist(qx, qy, ox, oy) / smax < cycles + 1:
+            v = cache[row + 1, o] if o == me else cache[row, CACHE_OTHER + o]
+            if v < 0.0:
+                v = fill_cycles(world, mem, o, me, row, qx, qy, prm, cache)
+            to_obj = int(v)
     return to_obj
 
 
@@ -864,6 +939,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     nb_ = world.shape[0] - 1
     mm = motion(prm)
     reach = reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm)
+    mode = fill_ball_rows(world, mem, i, prm, cache)
+    cos_body = math.cos(obody * RAD)
+    sin_body = math.sin(obody * RAD)
     # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
     x1, y1, vx1, vy1 = drift(ox, oy, ovx, ovy, 1, 0.0, 0.0, mm)
     x2, y2, vx2, vy2 = drift(x1, y1, vx1, vy1, 1, 0.0, 0.0, mm)
@@ -879,7 +957,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     bx = 0.0
     by = 0.0
     while c <= 30 and c <= first + 20 and in_field(bx, by, half):
-        _, tx, ty = cached_ball(world, mem, i, c, prm, cache)
+        row = ball_row(mode, c)
+        tx = cache[row, 0]
+        ty = cache[row, 1]
         if c == 0:
             vbx = world[nb_, VX]
             vby = world[nb_, VY]
@@ -896,7 +976,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             # neither test below can pass at this c whatever the approach gives: skip simulating it
             c += 1
             continue
-        px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
+        px, py, vx, vy, ang, cb, sb = ox, oy, ovx, ovy, obody, cos_body, sin_body
         far = False
         for k in range(c):
             if dist(px, py, bx, by) > (reach[c] - reach[k]) * (1.0 + 1e-9) + kd + 1e-9:
@@ -904,7 +984,8 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
                 # which changes nothing
                 far = True
                 break
-            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, mm)
+            px, py, vx, vy, ang, cb, sb = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy,
+                                                    ang, cb, sb, mm)
         if far:
             c += 1
             continue
@@ -1572,12 +1653,7 @@ def random_bodies(world: np.ndarray, rng: np.ndarray) -> None:
     """Uniform body directions (the C# keeps each player's direction from the previous episode)."""
     n = world.shape[0] - 1
     for i in range(n):
-        while True:
-            u1 = rng_uniform(rng, -1.0, 1.0)
-            u2 = rng_uniform(rng, -1.0, 1.0)
-            s = u1 * u1 + u2 * u2
-            if 0.0 < s <= 1.0:
-                break
+        u1, u2, s = disc_point(rng)
         r = math.sqrt(s)
         world[i, BX] = u1 / r
         world[i, BY] = u2 / r
