@@ -96,8 +96,8 @@ N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
 # After them, GetOpen's inverse distances of this cycle: row CACHE_ROWS + j, column g holds
-# 1 / dist(player j, grid point g) (0 where they coincide), filled at the first get_open of a cycle
-# (flag: column 0 of row CACHE_ROWS + n); every keeper's congestion sums the same values.
+# 1 / dist(player j, grid point g) (0 where they coincide; -1 not computed yet), filled as keepers'
+# congestion sums first need them (the same values for every keeper). Row CACHE_ROWS + n is spare.
 CACHE_OK = 2
 CACHE_OTHER = 3
 
@@ -180,25 +180,13 @@ def ball_mode(mem: np.ndarray, i: int, cycles: int) -> int:
 
 
 @_jit
-def mode_velocity(world: np.ndarray, mem: np.ndarray, mode: int) -> tuple[float, float]:
-    """The velocity ball_velocity_for returns in ``mode`` (see :func:`ball_mode`)."""
-    if mode == 0:
-        nb_ = world.shape[0] - 1
-        return world[nb_, VX], world[nb_, VY]
-    if mode == 1:
-        n = mem.shape[0] - 1
-        count = int(mem[n, R_COUNT])
-        return ((mem[n, R_X + count - 1] - mem[n, R_X]) / (count - 1),
-                (mem[n, R_Y + count - 1] - mem[n, R_Y]) / (count - 1))
-    return 0.0, 0.0
-
-
-@_jit
 def clear_cache(cache: np.ndarray) -> None:
     """Forget the previous cycle's predictions."""
     for r in range(N_MODES * N_PRED):
         cache[2 * r, CACHE_OK] = 0.0
-    cache[cache.shape[0] - 1, 0] = 0.0
+    for r in range(CACHE_ROWS, cache.shape[0]):
+        for g in range(cache.shape[1]):
+            cache[r, g] = -1.0
 
 
 @_jit
@@ -218,35 +206,18 @@ def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.nda
 
 
 @_njit
-def fill_ball_rows(world: np.ndarray, mem: np.ndarray, me: int, prm: np.ndarray, cache: np.ndarray) -> int:
-    """Fill every cache row player ``me`` can look up this cycle (c = 0..N_PRED-1); returns the mode
-    of its predictions for c >= 3 (see :func:`ball_row`). One call before a loop that then reads the
-    cache directly: an array passed to a function in a loop costs reference-count updates at each
-    iteration, even when inlined."""
-    mode = ball_mode(mem, me, 3)
-    v0x, v0y = mode_velocity(world, mem, 0)
-    vx, vy = mode_velocity(world, mem, mode)
-    nb_ = world.shape[0] - 1
-    decay = prm[P_BDECAY]
-    for c in range(N_PRED):
-        row = ball_row(mode, c)
-        if cache[row, CACHE_OK] == 0.0:
-            # predict_ball(me, c), operation for operation
-            ux, uy = (v0x, v0y) if c < 3 else (vx, vy)
-            g = (1.0 - math.pow(decay, float(c))) / (1.0 - decay)
-            cache[row, 0] = world[nb_, X] + ux * g
-            cache[row, 1] = world[nb_, Y] + uy * g
-            cache[row, CACHE_OK] = 1.0
-            for o in range(nb_):
-                cache[row, CACHE_OTHER + o] = -1.0
-                cache[row + 1, o] = -1.0
-    return mode
+def fill_ball_row(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
+                  cache: np.ndarray) -> None:
+    """Fill the cache row of predict_ball(me, c). The loops that read the cache call it only on a miss
+    and otherwise index the cache themselves: an array passed to a function inside a loop costs
+    reference-count updates at every iteration, even when the function is inlined."""
+    cached_ball(world, mem, me, c, prm, cache)
 
 
 @_jit
 def ball_row(mode: int, c: int) -> int:
-    """The cache row of predict_ball(me, c) for a player whose mode for c >= 3 is ``mode`` (c < 3
-    always extrapolates the current velocity)."""
+    """The cache row of predict_ball(me, c) for a player whose mode for c >= 3 is ``mode`` =
+    ball_mode(mem, me, 3) (c < 3 always extrapolates the current velocity)."""
     return 2 * ((0 if c < 3 else mode) * N_PRED + c)
 
 
@@ -515,7 +486,7 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     """getFastestInSetTo(set, ball): (the player of lo..hi-1 first at the ball as ``me`` predicts it,
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
-    mode = fill_ball_rows(world, mem, me, prm, cache)
+    mode = ball_mode(mem, me, 3)
     min_cycles = 100
     fastest = -1
     cycles = -1
@@ -523,6 +494,8 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
         cycles += 1
         min_cycles = 100
         row = ball_row(mode, cycles)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, me, cycles, prm, cache)
         bx = cache[row, 0]
         by = cache[row, 1]
         for p in range(lo, hi):
@@ -551,7 +524,7 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     bvy = world[nb_, VY]
     if math.sqrt(bvx * bvx + bvy * bvy) < 0.01 or mem[me, M_CHG] > 1:
         return cycles_to_point(world, mem, o, me, bx0, by0, prm)
-    mode = fill_ball_rows(world, mem, me, prm, cache)
+    mode = ball_mode(mem, me, 3)
     ox = world[o, X]
     oy = world[o, Y]
     smax = prm[P_PSPEED]
@@ -563,6 +536,8 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
         cycles += 1
         prev_x, prev_y = qx, qy
         row = ball_row(mode, cycles)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, me, cycles, prm, cache)
         qx = cache[row, 0]
         qy = cache[row, 1]
         if dist(qx, qy, ox, oy) / smax < cycles + 1:
@@ -939,7 +914,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     nb_ = world.shape[0] - 1
     mm = motion(prm)
     reach = reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm)
-    mode = fill_ball_rows(world, mem, i, prm, cache)
+    mode = ball_mode(mem, i, 3)
     cos_body = math.cos(obody * RAD)
     sin_body = math.sin(obody * RAD)
     # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
@@ -958,6 +933,8 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     by = 0.0
     while c <= 30 and c <= first + 20 and in_field(bx, by, half):
         row = ball_row(mode, c)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, i, c, prm, cache)
         tx = cache[row, 0]
         ty = cache[row, 1]
         if c == 0:
@@ -1071,14 +1048,6 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
     from (fx, fy), ((0, 0) if none); within 1.5 m of it face the ball, else moveToPos(point, 15)."""
     n = world.shape[0] - 1
     ratio = prm[P_CONE]
-    if cache[CACHE_ROWS + n, 0] == 0.0:
-        for j in range(n):
-            for g in range(grid_x.shape[0]):
-                if world[j, X] != grid_x[g] or world[j, Y] != grid_y[g]:
-                    cache[CACHE_ROWS + j, g] = 1.0 / dist(world[j, X], world[j, Y], grid_x[g], grid_y[g])
-                else:
-                    cache[CACHE_ROWS + j, g] = 0.0
-        cache[CACHE_ROWS + n, 0] = 1.0
     best = 1000.0
     tx = 0.0
     ty = 0.0
@@ -1088,8 +1057,14 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
         cong = 0.0
         for j in range(n):
             if j != i:
-                # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
-                cong += cache[CACHE_ROWS + j, g]
+                v = cache[CACHE_ROWS + j, g]
+                if v < 0.0:
+                    # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
+                    v = 0.0
+                    if world[j, X] != gx or world[j, Y] != gy:
+                        v = 1.0 / dist(world[j, X], world[j, Y], gx, gy)
+                    cache[CACHE_ROWS + j, g] = v
+                cong += v
                 if cong >= best:
                     # the terms are positive and a rounded sum never falls when a term >= 0 is added:
                     # the full sum cannot get below best either
