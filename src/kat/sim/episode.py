@@ -77,13 +77,40 @@ def allocate_work(prm: np.ndarray, n_players: int) -> tuple:
     grid plus a congestion row (n + 1, 25), GetOpen work space (5 + 2 (n + 1), 25) and a player order
     (n,). Rows 5..5+n of the GetOpen work space hold the released regime's per-player memory (carried
     from cycle to cycle within an episode), the next n + 1 rows its collision work space, the last
-    CACHE_ROWS its per-cycle prediction cache."""
+    CACHE_ROWS + n + 1 its per-cycle prediction cache."""
     tables = np.zeros((2, int(prm[P_HORIZON])))
     prediction_tables(prm, tables)
     return (tables, np.zeros(n_players, dtype=np.int64), np.zeros((n_players + 1, 2)),
             np.zeros((n_players + 1, N_GRID), dtype=np.float32),
-            np.zeros((5 + 2 * (n_players + 1) + CACHE_ROWS, N_GRID)),
+            np.zeros((5 + 2 * (n_players + 1) + CACHE_ROWS + n_players + 1, N_GRID)),
             np.zeros(n_players, dtype=np.int64))
+
+
+@_jit
+def place_takers_and_ball(world: np.ndarray, rng: np.ndarray, n_keepers: int, prm: np.ndarray) -> None:
+    """Both regimes' start: takers 0-3 m from the fourth corner (outside the field in x with taker_start
+    "outside"), the ball 4 m in from the first keeper's corner."""
+    half = prm[P_HALF]
+    n = world.shape[0] - 1
+    outside = prm[P_TAKER_START] != 0.0
+    for j in range(n_keepers, n):
+        u = rng_uniform(rng, 0.0, 3.0)
+        world[j, X] = -half - u if outside else -half + u
+        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
+    world[n, X] = -half + 4.0
+    world[n, Y] = -half + 4.0
+
+
+@_jit
+def clear_counters(counters: np.ndarray, sums: np.ndarray) -> None:
+    """An episode's counters and sums at its start (no holder, pass or control yet)."""
+    counters[:] = 0
+    counters[C_PASS_KICKER] = -1
+    counters[C_PASS_TARGET] = -1
+    counters[C_PASS_CYCLE] = -1
+    counters[C_HOLDER] = -1
+    counters[C_CONTROL] = -1
+    sums[:] = 0.0
 
 
 @_jit
@@ -110,13 +137,7 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
     for i in range(3, n_keepers):
         world[i, X] = rng_uniform(rng, -1.0, 1.0)
         world[i, Y] = rng_uniform(rng, -1.0, 1.0)
-    outside = prm[P_TAKER_START] != 0.0
-    for j in range(n_keepers, n):
-        u = rng_uniform(rng, 0.0, 3.0)
-        world[j, X] = -half - u if outside else -half + u
-        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
-    world[n, X] = -half + 4.0
-    world[n, Y] = -half + 4.0
+    place_takers_and_ball(world, rng, n_keepers, prm)
     world[n, VX] = 0.0
     world[n, VY] = 0.0
     world[n, BX] = 0.0
@@ -133,13 +154,7 @@ def reset(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rng: np.nda
         else:
             world[i, BX] = 1.0
             world[i, BY] = 0.0
-    counters[:] = 0
-    counters[C_PASS_KICKER] = -1
-    counters[C_PASS_TARGET] = -1
-    counters[C_PASS_CYCLE] = -1
-    counters[C_HOLDER] = -1
-    counters[C_CONTROL] = -1
-    sums[:] = 0.0
+    clear_counters(counters, sums)
 
 
 @_jit
@@ -166,26 +181,14 @@ def reset_released(world: np.ndarray, counters: np.ndarray, sums: np.ndarray, rn
         else:
             world[i, X] = rng_uniform(rng, -1.0, 1.0)
             world[i, Y] = rng_uniform(rng, -1.0, 1.0)
-    outside = prm[P_TAKER_START] != 0.0
-    for j in range(n_keepers, n):
-        u = rng_uniform(rng, 0.0, 3.0)
-        world[j, X] = -half - u if outside else -half + u
-        world[j, Y] = half - rng_uniform(rng, 0.0, 3.0)
-    world[n, X] = -half + 4.0
-    world[n, Y] = -half + 4.0
+    place_takers_and_ball(world, rng, n_keepers, prm)
     for k in range(n + 1):
         world[k, VX] = 0.0
         world[k, VY] = 0.0
     world[n, BX] = 0.0
     world[n, BY] = 0.0
     random_bodies(world, rng)
-    counters[:] = 0
-    counters[C_PASS_KICKER] = -1
-    counters[C_PASS_TARGET] = -1
-    counters[C_PASS_CYCLE] = -1
-    counters[C_HOLDER] = -1
-    counters[C_CONTROL] = -1
-    sums[:] = 0.0
+    clear_counters(counters, sums)
 
 
 @_jit

@@ -18,7 +18,6 @@ import math
 import numba as nb
 import numpy as np
 
-from kat.rng import rng_uniform
 from kat.sim.params import (
     P_BACCEL,
     P_BDECAY,
@@ -46,7 +45,7 @@ from kat.sim.params import (
     P_PSIZE,
     P_PSPEED,
 )
-from kat.sim.physics import disc_noise
+from kat.sim.physics import disc_noise, disc_point
 from kat.sim.state import BX, BY, C_CYCLE, VX, VY, X, Y
 
 _jit = nb.njit(cache=True, nogil=True, inline="always")
@@ -96,6 +95,9 @@ SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C#
 N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
+# After them, GetOpen's inverse distances of this cycle: row CACHE_ROWS + j, column g holds
+# 1 / dist(player j, grid point g) (0 where they coincide; -1 not computed yet), filled as keepers'
+# congestion sums first need them (the same values for every keeper). Row CACHE_ROWS + n is spare.
 CACHE_OK = 2
 CACHE_OTHER = 3
 
@@ -182,6 +184,9 @@ def clear_cache(cache: np.ndarray) -> None:
     """Forget the previous cycle's predictions."""
     for r in range(N_MODES * N_PRED):
         cache[2 * r, CACHE_OK] = 0.0
+    for r in range(CACHE_ROWS, cache.shape[0]):
+        for g in range(cache.shape[1]):
+            cache[r, g] = -1.0
 
 
 @_jit
@@ -200,184 +205,203 @@ def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.nda
     return row, cache[row, 0], cache[row, 1]
 
 
-# --- the players' model of their own motion ----------------------------------------------------------
+@_njit
+def fill_ball_row(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
+                  cache: np.ndarray) -> None:
+    """Fill the cache row of predict_ball(me, c). The loops that read the cache call it only on a miss
+    and otherwise index the cache themselves: an array passed to a function inside a loop costs
+    reference-count updates at every iteration, even when the function is inlined."""
+    cached_ball(world, mem, me, c, prm, cache)
+
 
 @_jit
-def after_dash(power: float, px: float, py: float, vx: float, vy: float, ang: float,
-               prm: np.ndarray) -> tuple[float, float, float, float]:
-    """predictStateAfterDash: the players' model (acceleration not capped, speed capped)."""
-    a = power * prm[P_DASH_RATE]
-    vx += a * math.cos(ang * RAD)
-    vy += a * math.sin(ang * RAD)
-    s = math.sqrt(vx * vx + vy * vy)
-    smax = prm[P_PSPEED]
-    if s > smax:
-        vx *= smax / s
-        vy *= smax / s
+def ball_row(mode: int, c: int) -> int:
+    """The cache row of predict_ball(me, c) for a player whose mode for c >= 3 is ``mode`` =
+    ball_mode(mem, me, 3) (c < 3 always extrapolates the current velocity)."""
+    return 2 * ((0 if c < 3 else mode) * N_PRED + c)
+
+
+# --- the players' model of their own motion ----------------------------------------------------------
+# The innermost chain (turn_towards_cs, move_step, command_to_move, called hundreds of times a cycle)
+# takes the motion parameters as a tuple of floats, passed by value: a non-inlined call with the
+# ``prm`` array would update its reference count twice per call.
+MM_KD, MM_INERTIA, MM_DECAY, MM_DASH_RATE, MM_SPEED, MM_MAXPOWER = range(6)
+Motion = tuple[float, float, float, float, float, float]
+
+
+@_jit
+def motion(prm: np.ndarray) -> Motion:
+    """The motion model's parameters of ``prm`` (indices MM_*)."""
+    return prm[P_KD], prm[P_INERTIA], prm[P_PDECAY], prm[P_DASH_RATE], prm[P_PSPEED], prm[P_MAXPOWER]
+
+
+@_jit
+def after_dash_cs(power: float, px: float, py: float, vx: float, vy: float, c: float, s: float,
+                  mm: Motion) -> tuple[float, float, float, float]:
+    """predictStateAfterDash along a body direction of cosine ``c`` and sine ``s``: the players' model
+    (acceleration not capped, speed capped)."""
+    a = power * mm[MM_DASH_RATE]
+    vx += a * c
+    vy += a * s
+    sq = vx * vx + vy * vy
+    smax = mm[MM_SPEED]
+    # below this the root is below smax (it is monotone and the margin dwarfs its rounding): skip it
+    if sq > smax * smax * (1.0 - 1e-9):
+        sp = math.sqrt(sq)
+        if sp > smax:
+            vx *= smax / sp
+            vy *= smax / sp
     px += vx
     py += vy
-    d = prm[P_PDECAY]
+    d = mm[MM_DECAY]
     return px, py, vx * d, vy * d
 
 
 @_jit
+def after_dash(power: float, px: float, py: float, vx: float, vy: float, ang: float,
+               mm: Motion) -> tuple[float, float, float, float]:
+    """predictStateAfterDash along ``ang`` (degrees)."""
+    return after_dash_cs(power, px, py, vx, vy, math.cos(ang * RAD), math.sin(ang * RAD), mm)
+
+
+@_jit
 def after_turn(moment: float, px: float, py: float, vx: float, vy: float, ang: float,
-               prm: np.ndarray) -> tuple[float, float, float, float, float]:
+               mm: Motion) -> tuple[float, float, float, float, float]:
     """predictStateAfterTurn: the body turns by moment / (1 + inertia * speed), then the player drifts."""
-    ang = norm_deg(ang + moment / (1.0 + prm[P_INERTIA] * math.sqrt(vx * vx + vy * vy)))
-    d = prm[P_PDECAY]
+    ang = norm_deg(ang + moment / (1.0 + mm[MM_INERTIA] * math.sqrt(vx * vx + vy * vy)))
+    d = mm[MM_DECAY]
     return px + vx, py + vy, vx * d, vy * d, ang
 
 
 @_jit
 def after_command(kind: int, value: float, px: float, py: float, vx: float, vy: float, ang: float,
-                  prm: np.ndarray) -> tuple[float, float, float, float, float]:
+                  mm: Motion) -> tuple[float, float, float, float, float]:
     """predictStateAfterCommand (an illegal command counts as a dash of power 0.01)."""
     if kind == K_TURN:
-        return after_turn(value, px, py, vx, vy, ang, prm)
+        return after_turn(value, px, py, vx, vy, ang, mm)
     power = value if kind == K_DASH else 0.01
-    px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, prm)
+    px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, mm)
     return px, py, vx, vy, ang
 
 
 @_jit
 def drift(px: float, py: float, vx: float, vy: float, cycles: int, power: float, ang: float,
-          prm: np.ndarray) -> tuple[float, float, float, float]:
-    """predictPlayerPosAfterNrCycles: ``cycles`` dashes of ``power`` along ``ang``."""
+          mm: Motion) -> tuple[float, float, float, float]:
+    """predictPlayerPosAfterNrCycles: ``cycles`` dashes of ``power`` along ``ang`` (its cosine and sine
+    computed once: the same values every dash would compute)."""
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
     for _ in range(cycles):
-        px, py, vx, vy = after_dash(power, px, py, vx, vy, ang, prm)
+        px, py, vx, vy = after_dash_cs(power, px, py, vx, vy, c, s, mm)
     return px, py, vx, vy
 
 
 @_jit
-def angle_for_turn(ang: float, speed: float, prm: np.ndarray) -> float:
-    a = ang * (1.0 + prm[P_INERTIA] * speed)
+def angle_for_turn(ang: float, speed: float, mm: Motion) -> float:
+    a = ang * (1.0 + mm[MM_INERTIA] * speed)
     return min(MAX_MOMENT, max(-MAX_MOMENT, a))
 
 
 @_jit
-def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycles: int,
-                   prm: np.ndarray) -> float:
-    """getPowerForDash: the power that covers the along-body distance in ``cycles`` (speed capped)."""
-    c = math.cos(ang * RAD)
-    s = math.sin(ang * RAD)
+def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
+                      mm: Motion) -> float:
+    """getPowerForDash given cos and sin of the body angle: the power that covers the along-body
+    distance in ``cycles`` (speed capped)."""
     along = rx * c + ry * s
     if cycles <= 0:
         cycles = 1
-    r = prm[P_PDECAY]
+    r = mm[MM_DECAY]
     acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
-    if acc > prm[P_PSPEED]:
-        acc = prm[P_PSPEED]
+    if acc > mm[MM_SPEED]:
+        acc = mm[MM_SPEED]
     acc -= vx * c + vy * s
-    power = acc / prm[P_DASH_RATE]
-    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
+    power = acc / mm[MM_DASH_RATE]
+    return min(mm[MM_MAXPOWER], max(MIN_POWER, power))
+
+
+@_jit
+def power_for_dash(rx: float, ry: float, ang: float, vx: float, vy: float, cycles: int,
+                   mm: Motion) -> float:
+    """getPowerForDash for a body angle ``ang`` (degrees)."""
+    return power_for_dash_cs(rx, ry, math.cos(ang * RAD), math.sin(ang * RAD), vx, vy, cycles, mm)
 
 
 @_njit
 def turn_towards_cs(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                    prm: np.ndarray) -> tuple[int, float, float, float]:
+                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float, c0: float, s0: float,
+                    mm: Motion) -> tuple[int, float]:
     """predictCommandTurnTowards (no backward moves, dDistBack 2.5): the first turn towards (tx, ty),
-    or illegal when no turn is needed; also cos and sin of ``ang`` (degrees), which the dash that
-    follows an illegal answer reuses (the same values as recomputing them)."""
-    kd = prm[P_KD]
+    or illegal when no turn is needed; ``c0``, ``s0`` are cos and sin of ``ang`` (degrees)."""
+    kd = mm[MM_KD]
     back = 2.5
-    qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, prm)
-    c0 = math.cos(ang * RAD)
-    s0 = math.sin(ang * RAD)
-    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine above
+    qx, qy, _, _ = drift(px, py, vx, vy, min(cycles, 4), 0.0, 0.0, mm)
+    # line_distance(qx, qy, ang, tx, ty) with the cosine and sine given
     d_line = abs((tx - qx) * s0 - (ty - qy) * c0)
+    d_pos = dist(px, py, tx, ty)
+    ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
+    d_pred = dist(qx, qy, tx, ty)
+    # The loop below starts only if d_line > ratio * kd or (d_pred > back and |ang_to| > 90); without a
+    # turn the answer is illegal. So when d_line is small the direction (an atan2) is needed only if
+    # d_pred > back, and then not if the target lies clearly ahead: a dot product of at least 1e-6
+    # d_pred puts it more than 5e-5 degrees inside 90, far beyond the rounding of ang_to.
+    if d_line <= ratio * kd and (d_pred <= back or (tx - qx) * c0 + (ty - qy) * s0 >= 1e-6 * d_pred):
+        return K_ILLEGAL, 0.0
     # the direction to the target from q: fixed while the loop below turns
     th = theta_deg(tx - qx, ty - qy)
     ang_to = norm_deg(th - ang)
-    d_pos = dist(px, py, tx, ty)
-    ratio = 3.0 if d_pos > 20.0 else (2.0 if d_pos > 10.0 else 0.9)
     ang_tmp = ang_to
     turns = 0
     first_kind = K_ILLEGAL
     first_value = 0.0
-    d_pred = dist(qx, qy, tx, ty)
     while ((d_line > ratio * kd or (d_pred > back and abs(ang_to) > 90.0))
            and turns < 5 and abs(ang_tmp) > 7.0):
         a = norm_deg(th - ang)
-        value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
+        value = angle_for_turn(a, math.sqrt(vx * vx + vy * vy), mm)
         if turns == 0:
             first_kind = K_TURN
             first_value = value
-        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, mm)
         d_line = line_distance(qx, qy, ang, tx, ty)
         ang_to = norm_deg(th - ang)
         turns += 1
     if turns > 1 and cycles < 4 and d_pred < back:
         a = norm_deg(th + 180.0 - o_body)
-        value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), prm)
-        _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, prm)
+        value = angle_for_turn(a, math.sqrt(o_vx * o_vx + o_vy * o_vy), mm)
+        _, _, _, _, ang2 = after_turn(value, o_x, o_y, o_vx, o_vy, o_body, mm)
         if line_distance(qx, qy, ang2, tx, ty) < 0.9 * kd:
-            return K_TURN, value, c0, s0
-    return first_kind, first_value, c0, s0
-
-
-@_jit
-def turn_towards(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                 cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                 prm: np.ndarray) -> tuple[int, float]:
-    """predictCommandTurnTowards: the command of :func:`turn_towards_cs`."""
-    kind, value, _, _ = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        prm)
-    return kind, value
-
-
-@_jit
-def power_for_dash_cs(rx: float, ry: float, c: float, s: float, vx: float, vy: float, cycles: int,
-                      prm: np.ndarray) -> float:
-    """power_for_dash given cos and sin of the body angle."""
-    along = rx * c + ry * s
-    if cycles <= 0:
-        cycles = 1
-    r = prm[P_PDECAY]
-    acc = along * (1.0 - r) / (1.0 - math.pow(r, cycles))
-    if acc > prm[P_PSPEED]:
-        acc = prm[P_PSPEED]
-    acc -= vx * c + vy * s
-    power = acc / prm[P_DASH_RATE]
-    return min(prm[P_MAXPOWER], max(MIN_POWER, power))
+            return K_TURN, value
+    return first_kind, first_value
 
 
 @_njit
 def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-              cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-              prm: np.ndarray) -> tuple[float, float, float, float, float]:
-    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty), the body's cosine
-    and sine computed once for the turn test, the dash power and the dash."""
-    kind, value, c, s = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang,
-                                        prm)
+              cycles: int, px: float, py: float, vx: float, vy: float, ang: float, c: float, s: float,
+              mm: Motion) -> tuple[float, float, float, float, float, float, float]:
+    """after_command(command_to_move(...)): one simulated cycle of a move to (tx, ty). ``c``, ``s`` are
+    cos and sin of the body angle ``ang`` (degrees), returned for the new angle: they change only when
+    the cycle turns, so a simulated approach computes them once per turn (the same values)."""
+    kind, value = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, c, s,
+                                  mm)
     if kind != K_ILLEGAL:
-        return after_turn(value, px, py, vx, vy, ang, prm)
-    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, prm)
-    # after_dash(power, ...) with the same cosine and sine
-    a = power * prm[P_DASH_RATE]
-    vx += a * c
-    vy += a * s
-    sp = math.sqrt(vx * vx + vy * vy)
-    smax = prm[P_PSPEED]
-    if sp > smax:
-        vx *= smax / sp
-        vy *= smax / sp
-    px += vx
-    py += vy
-    d = prm[P_PDECAY]
-    return px, py, vx * d, vy * d, ang
+        px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, mm)
+        return px, py, vx, vy, ang, math.cos(ang * RAD), math.sin(ang * RAD)
+    power = power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
+    px, py, vx, vy = after_dash_cs(power, px, py, vx, vy, c, s, mm)
+    return px, py, vx, vy, ang, c, s
 
 
 @_njit
 def command_to_move(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
                     cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
-                    prm: np.ndarray) -> tuple[int, float]:
-    """predictCommandToMoveToPos: turn when needed, else dash."""
-    kind, value = turn_towards(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, prm)
+                    mm: Motion) -> tuple[int, float]:
+    """predictCommandToMoveToPos: turn when needed (predictCommandTurnTowards), else dash."""
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
+    kind, value = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, c, s,
+                                  mm)
     if kind != K_ILLEGAL:
         return kind, value
-    return K_DASH, power_for_dash(tx - px, ty - py, ang, vx, vy, cycles, prm)
+    return K_DASH, power_for_dash_cs(tx - px, ty - py, c, s, vx, vy, cycles, mm)
 
 
 @_jit
@@ -418,37 +442,42 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
     ovy = world[o, VY]
     px, py, vx, vy = ox, oy, ovx, ovy
     cycles = 0
-    kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+    mm = motion(prm)
+    kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
     a = norm_deg(ang - ang_des)
     while kind == K_TURN and abs(a) > 20.0:
         cycles += 1
-        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, mm)
         if dist(tx, ty, px, py) < kd:
             return cycles
-        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
         a = norm_deg(ang - ang_des)
     if o != me:
         along = vx * math.cos(ang * RAD) + vy * math.sin(ang * RAD)
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
     guard = 0
+    c = math.cos(ang * RAD)
+    s = math.sin(ang * RAD)
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, prm)
+        px, py, vx, vy, ang, c, s = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy,
+                                              ang, c, s, mm)
         cycles += 1
         guard += 1
     return cycles
 
 
-@_jit
-def cached_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
-                  prm: np.ndarray, cache: np.ndarray) -> int:
-    """cycles_to_point(o, me, point) for the point of cache row ``row``, computed once per cycle."""
-    r = row + 1 if o == me else row
-    col = o if o == me else CACHE_OTHER + o
-    v = cache[r, col]
-    if v < 0.0:
-        v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
-        cache[r, col] = v
-    return int(v)
+@_njit
+def fill_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
+                prm: np.ndarray, cache: np.ndarray) -> float:
+    """cycles_to_point(o, me, point) for the point of cache row ``row``, stored in the cache; callers
+    read it there first (``cache[row + 1, o]`` when o == me, else ``cache[row, CACHE_OTHER + o]``; -1:
+    not computed this cycle)."""
+    v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
+    if o == me:
+        cache[row + 1, o] = v
+    else:
+        cache[row, CACHE_OTHER + o] = v
+    return v
 
 
 @_njit
@@ -457,17 +486,25 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     """getFastestInSetTo(set, ball): (the player of lo..hi-1 first at the ball as ``me`` predicts it,
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
+    mode = ball_mode(mem, me, 3)
     min_cycles = 100
     fastest = -1
     cycles = -1
     while cycles < min_cycles and cycles <= 30:
         cycles += 1
         min_cycles = 100
-        row, bx, by = cached_ball(world, mem, me, cycles, prm, cache)
+        row = ball_row(mode, cycles)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, me, cycles, prm, cache)
+        bx = cache[row, 0]
+        by = cache[row, 1]
         for p in range(lo, hi):
             d = dist(world[p, X], world[p, Y], bx, by) / smax
             if d < min_cycles and d < cycles + 1:
-                c = cached_cycles(world, mem, p, me, row, bx, by, prm, cache)
+                v = cache[row + 1, p] if p == me else cache[row, CACHE_OTHER + p]
+                if v < 0.0:
+                    v = fill_cycles(world, mem, p, me, row, bx, by, prm, cache)
+                c = int(v)
                 if c < min_cycles:
                     min_cycles = c
                     fastest = p
@@ -487,6 +524,10 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     bvy = world[nb_, VY]
     if math.sqrt(bvx * bvx + bvy * bvy) < 0.01 or mem[me, M_CHG] > 1:
         return cycles_to_point(world, mem, o, me, bx0, by0, prm)
+    mode = ball_mode(mem, me, 3)
+    ox = world[o, X]
+    oy = world[o, Y]
+    smax = prm[P_PSPEED]
     cycles = 0
     to_obj = 100
     qx, qy = bx0, by0
@@ -494,9 +535,16 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     while cycles <= to_obj and cycles < 30 and dist(qx, qy, prev_x, prev_y) > 10e-3:
         cycles += 1
         prev_x, prev_y = qx, qy
-        row, qx, qy = cached_ball(world, mem, me, cycles, prm, cache)
-        if dist(qx, qy, world[o, X], world[o, Y]) / prm[P_PSPEED] < cycles + 1:
-            to_obj = cached_cycles(world, mem, o, me, row, qx, qy, prm, cache)
+        row = ball_row(mode, cycles)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, me, cycles, prm, cache)
+        qx = cache[row, 0]
+        qy = cache[row, 1]
+        if dist(qx, qy, ox, oy) / smax < cycles + 1:
+            v = cache[row + 1, o] if o == me else cache[row, CACHE_OTHER + o]
+            if v < 0.0:
+                v = fill_cycles(world, mem, o, me, row, qx, qy, prm, cache)
+            to_obj = int(v)
     return to_obj
 
 
@@ -584,7 +632,7 @@ def issue_kick(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, powe
 @_jit
 def agent_pos(world: np.ndarray, i: int, cycles: int, prm: np.ndarray) -> tuple[float, float]:
     """predictAgentPos(cycles, 0): where player i drifts to without dashing."""
-    px, py, _, _ = drift(world[i, X], world[i, Y], world[i, VX], world[i, VY], cycles, 0.0, 0.0, prm)
+    px, py, _, _ = drift(world[i, X], world[i, Y], world[i, VX], world[i, VY], cycles, 0.0, 0.0, motion(prm))
     return px, py
 
 
@@ -596,7 +644,7 @@ def turn_body_to_point(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty
     a = norm_deg(theta_deg(tx - px, ty - py) - mem[i, M_BODY])
     vx = world[i, VX]
     vy = world[i, VY]
-    return angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm)
+    return angle_for_turn(a, math.sqrt(vx * vx + vy * vy), motion(prm))
 
 
 @_jit
@@ -604,7 +652,7 @@ def dash_to_point(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty: flo
                   prm: np.ndarray) -> float:
     """dashToPoint(pos, cycles): the dash power."""
     return power_for_dash(tx - world[i, X], ty - world[i, Y], mem[i, M_BODY], world[i, VX], world[i, VY],
-                          cycles, prm)
+                          cycles, motion(prm))
 
 
 @_jit
@@ -634,8 +682,8 @@ def move_to_pos(world: np.ndarray, mem: np.ndarray, i: int, tx: float, ty: float
     turns = 0
     while abs(a) > ang_when_turn and turns < 5:
         turns += 1
-        px, py, vx, vy, ang = after_turn(angle_for_turn(a, math.sqrt(vx * vx + vy * vy), prm), px, py, vx, vy,
-                                         ang, prm)
+        px, py, vx, vy, ang = after_turn(angle_for_turn(a, math.sqrt(vx * vx + vy * vy), motion(prm)), px, py,
+                                         vx, vy, ang, motion(prm))
         a = norm_deg(ang_to_abs - ang)
     if turns == 0:
         return K_ILLEGAL, 0.0
@@ -659,12 +707,12 @@ def collide_with_ball(world: np.ndarray, mem: np.ndarray, i: int, prm: np.ndarra
     reach = prm[P_BSIZE] + prm[P_PSIZE]
     moment = turn_body_to_point(world, mem, i, world[i, X] + 1.0, world[i, Y], 1, prm)
     px, py, _, _, _ = after_command(K_TURN, moment, world[i, X], world[i, Y], world[i, VX], world[i, VY],
-                                    mem[i, M_BODY], prm)
+                                    mem[i, M_BODY], motion(prm))
     if dist(px, py, qx, qy) < reach:
         return K_TURN, moment
     power = dash_to_point(world, mem, i, qx, qy, 1, prm)
     px, py, _, _, _ = after_command(K_DASH, power, world[i, X], world[i, Y], world[i, VX], world[i, VY],
-                                    mem[i, M_BODY], prm)
+                                    mem[i, M_BODY], motion(prm))
     if dist(px, py, qx, qy) < reach:
         return K_DASH, power
     return K_ILLEGAL, 0.0
@@ -744,20 +792,20 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
     if n_sol > 0:
         if n_sol == 2 and s2x > s1x:
             s1x, s1y = s2x, s2y
-        power = power_for_dash(s1x - mx, s1y - my, body, mvx, mvy, 1, prm)
-        qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, prm)
+        power = power_for_dash(s1x - mx, s1y - my, body, mvx, mvy, 1, motion(prm))
+        qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.95 * kd:
             d1_kind = K_DASH
             d1_val = power
         else:
-            power = power_for_dash(s2x - mx, s2y - my, body, mvx, mvy, 1, prm)
-            qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, prm)
+            power = power_for_dash(s2x - mx, s2y - my, body, mvx, mvy, 1, motion(prm))
+            qx, qy, _, _ = drift(mx, my, mvx, mvy, 1, float(int(power)), body, motion(prm))
             if dist(qx, qy, b1x, b1y) < 0.95 * kd:
                 d1_kind = K_DASH
                 d1_val = power
     if d1_kind == K_ILLEGAL:
         power = dash_to_point(world, mem, i, b1x, b1y, 1, prm)
-        qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, prm)
+        qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.95 * kd:
             d1_kind = K_DASH
             d1_val = power
@@ -769,7 +817,7 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
         t_kind = K_ILLEGAL
         t_val = 0.0
         moment = turn_body_to_point(world, mem, i, p1x + 1.0, p1y, 1, prm)
-        qx, qy, qvx, qvy, qang = after_command(K_TURN, moment, mx, my, mvx, mvy, body, prm)
+        qx, qy, qvx, qvy, qang = after_command(K_TURN, moment, mx, my, mvx, mvy, body, motion(prm))
         if dist(qx, qy, b1x, b1y) < 0.8 * kd:
             t_kind = K_TURN
             t_val = moment
@@ -778,8 +826,9 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
                 f_val = moment
         if f_kind == K_ILLEGAL:
             a = norm_deg(0.0 - qang)
-            qx, qy, qvx, qvy, qang = after_turn(angle_for_turn(a, math.sqrt(qvx * qvx + qvy * qvy), prm),
-                                                qx, qy, qvx, qvy, qang, prm)
+            mm = motion(prm)
+            qx, qy, qvx, qvy, qang = after_turn(angle_for_turn(a, math.sqrt(qvx * qvx + qvy * qvy), mm),
+                                                qx, qy, qvx, qvy, qang, mm)
             if dist(qx, qy, b2x, b2y) < 0.8 * kd:
                 t_kind = K_TURN
                 t_val = moment
@@ -791,7 +840,7 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
             f_val = c_val
         if f_kind == K_ILLEGAL and abs(ang_turn) > threshold:
             power = dash_to_point(world, mem, i, mx, my, 1, prm)
-            qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, prm)
+            qx, qy, _, _, _ = after_command(K_DASH, power, mx, my, mvx, mvy, body, motion(prm))
             if dist(qx, qy, b2x, b2y) < 0.8 * kd:
                 f_kind = K_DASH
                 f_val = power
@@ -812,15 +861,43 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
 
 
 @_jit
+def reach_bounds(u: float, mm: Motion) -> np.ndarray:
+    """``r[k]``: a bound on the distance k simulated cycles (k = 0..31) can move a player whose velocity
+    now has length ``u``; r[c] - r[k] bounds cycles k+1..c of the same approach.
+
+    Why: a simulated cycle (move_step) either turns, moving the player by its velocity, or dashes with
+    |power| <= max(max_power, 100), adding at most a = that * dash_power_rate to the velocity, whose length
+    is then capped at player_speed_max; either way the velocity is then decayed. So if its length before
+    the cycle is at most u, the cycle moves the player by at most m(u) = max(u, min(speed_max, u + a)) and
+    leaves at most decay * m(u). m is non-decreasing, so the lengths u_k of the sequence started here
+    bound the player's velocity before cycle k + 1 and m(u_k) its move in that cycle, whatever the
+    commands. Rounding makes the true moves exceed these by relative errors of order 1e-15; the caller's
+    margins (relative and absolute 1e-9) cover them."""
+    a = max(mm[MM_MAXPOWER], -MIN_POWER) * mm[MM_DASH_RATE]
+    smax = mm[MM_SPEED]
+    decay = mm[MM_DECAY]
+    r = np.empty(N_PRED)
+    total = 0.0
+    r[0] = 0.0
+    for k in range(1, N_PRED):
+        m = max(u, min(smax, u + a))
+        total += m
+        r[k] = total
+        u = decay * m
+    return r
+
+
+@_jit
 def in_field(x: float, y: float, half: float) -> bool:
     return -half <= x <= half and -half <= y <= half
 
 
 @_njit
 def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind: int, close_val: float,
-                         t: int, half: float, prm: np.ndarray) -> tuple[int, float]:
+                         t: int, half: float, prm: np.ndarray, cache: np.ndarray) -> tuple[int, float]:
     """predictCommandToInterceptBall: simulate the approach to each predicted ball position, keep the
-    first reachable one (or one near the previous intercept point), and move there."""
+    first reachable one (or one near the previous intercept point), and move there (the predicted
+    ball positions come from the cycle's cache: the same values as predict_ball)."""
     kd = prm[P_KD]
     smax = prm[P_PSPEED]
     if t - mem[i, M_TLI] > 2:
@@ -835,9 +912,17 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     ovy = world[i, VY]
     obody = mem[i, M_BODY]
     nb_ = world.shape[0] - 1
-    # no simulated cycle moves the player further than this: a dash caps the speed at player_speed_max,
-    # a turn drifts by the (decaying) velocity; the margins absorb rounding
-    step_bound = max(smax, math.sqrt(ovx * ovx + ovy * ovy)) * (1.0 + 1e-9) + 1e-9
+    mm = motion(prm)
+    reach = reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm)
+    mode = ball_mode(mem, i, 3)
+    cos_body = math.cos(obody * RAD)
+    sin_body = math.sin(obody * RAD)
+    # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
+    x1, y1, vx1, vy1 = drift(ox, oy, ovx, ovy, 1, 0.0, 0.0, mm)
+    x2, y2, vx2, vy2 = drift(x1, y1, vx1, vy1, 1, 0.0, 0.0, mm)
+    x3, y3, vx3, vy3 = drift(x2, y2, vx2, vy2, 1, 0.0, 0.0, mm)
+    x4, y4, _, _ = drift(x3, y3, vx3, vy3, 1, 0.0, 0.0, mm)
+    drifted = ((ox, oy), (x1, y1), (x2, y2), (x3, y3), (x4, y4))
     min_cycles = 100
     first = 100
     min_old = 100.0
@@ -847,7 +932,11 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     bx = 0.0
     by = 0.0
     while c <= 30 and c <= first + 20 and in_field(bx, by, half):
-        tx, ty = predict_ball(world, mem, i, float(c), prm)
+        row = ball_row(mode, c)
+        if cache[row, CACHE_OK] == 0.0:
+            fill_ball_row(world, mem, i, c, prm, cache)
+        tx = cache[row, 0]
+        ty = cache[row, 1]
         if c == 0:
             vbx = world[nb_, VX]
             vby = world[nb_, VY]
@@ -855,7 +944,7 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             vbx = tx - bx
             vby = ty - by
         bx, by = tx, ty
-        qx, qy, _, _ = drift(ox, oy, ovx, ovy, min(c, 4), 0.0, 0.0, prm)
+        qx, qy = drifted[min(c, 4)]
         if dist(qx, qy, bx, by) / smax > c + kd or not in_field(bx, by, half):
             c += 1
             continue
@@ -864,14 +953,16 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             # neither test below can pass at this c whatever the approach gives: skip simulating it
             c += 1
             continue
-        px, py, vx, vy, ang = ox, oy, ovx, ovy, obody
+        px, py, vx, vy, ang, cb, sb = ox, oy, ovx, ovy, obody, cos_body, sin_body
         far = False
         for k in range(c):
-            if dist(px, py, bx, by) > (c - k) * step_bound + kd + 1e-9:
-                # out of reach in the cycles left: the approach ends beyond kd, which changes nothing
+            if dist(px, py, bx, by) > (reach[c] - reach[k]) * (1.0 + 1e-9) + kd + 1e-9:
+                # out of reach in the cycles left (see reach_bounds): the approach ends beyond kd,
+                # which changes nothing
                 far = True
                 break
-            px, py, vx, vy, ang = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy, ang, prm)
+            px, py, vx, vy, ang, cb, sb = move_step(ox, oy, ovx, ovy, obody, bx, by, c - k, px, py, vx, vy,
+                                                    ang, cb, sb, mm)
         if far:
             c += 1
             continue
@@ -897,22 +988,22 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     bx, by = predict_ball(world, mem, i, float(min_cycles), prm)
     mem[i, M_OIX] = bx
     mem[i, M_OIY] = by
-    qx, qy, _, _ = drift(ox, oy, ovx, ovy, min(min_cycles, 4), 0.0, 0.0, prm)
+    qx, qy = drifted[min(min_cycles, 4)]
     if min_cycles < 3 and close_kind != K_ILLEGAL:
         return close_kind, close_val
     if dist(qx, qy, bx, by) < 0.5:
         return K_ILLEGAL, 0.0
-    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, prm)
+    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, mm)
 
 
 @_njit
 def intercept(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp_hi: int,
-              t: int, half: float, prm: np.ndarray) -> None:
+              t: int, half: float, prm: np.ndarray, cache: np.ndarray) -> None:
     """intercept(): interceptClose, else the simulated interception; after two turns in a row, go to
     the ball's previous position instead."""
     nb_ = world.shape[0] - 1
     c_kind, c_val = intercept_close(world, mem, i, opp_lo, opp_hi, prm)
-    kind, value = command_to_intercept(world, mem, i, c_kind, c_val, t, half, prm)
+    kind, value = command_to_intercept(world, mem, i, c_kind, c_val, t, half, prm, cache)
     if kind == K_ILLEGAL:
         kind = K_TURN
         value = turn_body_to_point(world, mem, i, world[i, X] + 1.0, world[i, Y], 1, prm)
@@ -952,7 +1043,7 @@ def in_cone_released(sx: float, sy: float, ex: float, ey: float, ox: float, oy: 
 
 @_njit
 def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keepers: int, fx: float,
-             fy: float, prm: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray) -> None:
+             fy: float, prm: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """getOpenForPassFromInRectangle: the least congested grid point with no taker in the pass cone
     from (fx, fy), ((0, 0) if none); within 1.5 m of it face the ball, else moveToPos(point, 15)."""
     n = world.shape[0] - 1
@@ -965,8 +1056,19 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
         gy = grid_y[g]
         cong = 0.0
         for j in range(n):
-            if j != i and (world[j, X] != gx or world[j, Y] != gy):
-                cong += 1.0 / dist(world[j, X], world[j, Y], gx, gy)
+            if j != i:
+                v = cache[CACHE_ROWS + j, g]
+                if v < 0.0:
+                    # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
+                    v = 0.0
+                    if world[j, X] != gx or world[j, Y] != gy:
+                        v = 1.0 / dist(world[j, X], world[j, Y], gx, gy)
+                    cache[CACHE_ROWS + j, g] = v
+                cong += v
+                if cong >= best:
+                    # the terms are positive and a rounded sum never falls when a term >= 0 is added:
+                    # the full sum cannot get below best either
+                    break
         if cong < best:
             blocked = False
             for t in range(n_keepers, n):
@@ -1100,7 +1202,7 @@ def hold_ball(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_l
         moment = turn_body_to_point(world, mem, i, toward_x, 0.0, 1, prm)
         qx, qy = predict_ball(world, mem, i, 1.0, prm)
         px, py, _, _, _ = after_command(K_TURN, moment, mx, my, world[i, VX], world[i, VY], mem[i, M_BODY],
-                                        prm)
+                                        motion(prm))
         if dist(px, py, qx, qy) < 0.85 * kd:
             issue_turn(world, mem, i, moment, prm)
             return
@@ -1187,7 +1289,7 @@ def pass_to(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, k: int,
     be after ``lead`` full dashes along its body, arriving at the pass end speed."""
     lead = int(prm[P_PASS_LEAD])
     tx, ty, _, _ = drift(world[k, X], world[k, Y], world[k, VX], world[k, VY], lead, PASS_DASH_POWER,
-                         mem[k, M_BODY], prm)
+                         mem[k, M_BODY], motion(prm))
     kick_to(world, acc, mem, i, tx, ty, prm[P_PASS_END], n_keepers, n, prm, rng)
 
 
@@ -1342,13 +1444,13 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
                 hold_ball(world, acc, mem, i, n_keepers, n, KEEPER_HOLD_RATIO, 52.5, prm, rng)
         fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm, cache)
         if fastest == i:
-            intercept(world, acc, mem, i, n_keepers, n, t, half, prm)
+            intercept(world, acc, mem, i, n_keepers, n, t, half, prm, cache)
             continue
         mem[i, M_TURNS] = 0.0
         cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
         fx, fy = predict_ball(world, mem, i, float(cycles), prm)
         if mem[i, M_DONE] == 0.0:
-            get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y)
+            get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y, cache)
 
 
 @_njit
@@ -1392,13 +1494,13 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
             if rank >= 2:
                 with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm, cache)
                 if not mark_most_open(world, acc, mem, j, n_keepers, with_ball, prm):
-                    intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
+                    intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
                 continue
         if d_opp < d_team and closest != j and d_team < kd:
             qx, qy = predict_ball(world, mem, j, 1.0, prm)
             issue_turn(world, mem, j, turn_body_to_point(world, mem, j, qx, qy, 1, prm), prm)
             continue
-        intercept(world, acc, mem, j, 0, n_keepers, t, half, prm)
+        intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
 
 
 @_njit
@@ -1510,7 +1612,8 @@ def released_commands(world: np.ndarray, counters: np.ndarray, n_keepers: int, p
                       rng: np.ndarray, acc: np.ndarray, mem: np.ndarray, holder: int, target: int,
                       half: float, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
     """Every player's command for this cycle (``target``: the keeper the holder passes to, -1 hold);
-    ``cache`` (CACHE_ROWS, >= CACHE_OTHER + n) is the prediction cache's work space."""
+    ``cache`` (CACHE_ROWS + n + 1, >= max(CACHE_OTHER + n, grid points)) is the per-cycle cache's work
+    space."""
     if counters[C_CYCLE] == 0:
         start_memory(world, mem)
     observe(world, mem)
@@ -1525,12 +1628,7 @@ def random_bodies(world: np.ndarray, rng: np.ndarray) -> None:
     """Uniform body directions (the C# keeps each player's direction from the previous episode)."""
     n = world.shape[0] - 1
     for i in range(n):
-        while True:
-            u1 = rng_uniform(rng, -1.0, 1.0)
-            u2 = rng_uniform(rng, -1.0, 1.0)
-            s = u1 * u1 + u2 * u2
-            if 0.0 < s <= 1.0:
-                break
+        u1, u2, s = disc_point(rng)
         r = math.sqrt(s)
         world[i, BX] = u1 / r
         world[i, BY] = u2 / r
