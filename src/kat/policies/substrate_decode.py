@@ -132,16 +132,22 @@ def _table_index(m: int, ix1: int, iy1: int, ix2: int, iy2: int) -> int:
     return idx
 
 
+@nb.njit(cache=True, nogil=True, inline="always")
+def _offsets(ci: np.ndarray, plan: np.ndarray) -> tuple[int, int, int, int, int, int]:
+    """Where a compiled CPPN's parts start: (inputs, evaluated nodes, links, weights, node masks, table
+    offsets)."""
+    n_in = ci[0]
+    n_eval = ci[2]
+    mask_base = 2 + plan[0] + plan[1]
+    return (n_in, n_eval, _NET_HEADER + _NET_NODE * n_eval, n_in + 2 * n_eval, mask_base,
+            mask_base + n_eval)
+
+
 @nb.njit(cache=True, nogil=True)
 def fill_tables(cf: np.ndarray, ci: np.ndarray, plan: np.ndarray, tables: np.ndarray) -> None:
     """Evaluate every tabulated node on every distinct argument (in feed-forward order, so a node's
     sources are tabulated before it)."""
-    n_in = ci[0]
-    n_eval = ci[2]
-    link_base = _NET_HEADER + _NET_NODE * n_eval
-    weight_base = n_in + 2 * n_eval
-    mask_base = 2 + plan[0] + plan[1]
-    toff_base = mask_base + n_eval
+    n_in, n_eval, link_base, weight_base, mask_base, toff_base = _offsets(ci, plan)
     v = np.zeros(N_INPUTS, dtype=np.int64)
     x = np.zeros(N_INPUTS)
     for e in range(n_eval):
@@ -180,12 +186,7 @@ def fill_tables(cf: np.ndarray, ci: np.ndarray, plan: np.ndarray, tables: np.nda
 @nb.njit(cache=True, nogil=True, inline="always")
 def _eval_nodes(cf: np.ndarray, ci: np.ndarray, plan: np.ndarray, tables: np.ndarray, lo: int, hi: int,
                 ix1: int, iy1: int, ix2: int, iy2: int, work: np.ndarray) -> None:
-    n_in = ci[0]
-    n_eval = ci[2]
-    link_base = _NET_HEADER + _NET_NODE * n_eval
-    weight_base = n_in + 2 * n_eval
-    mask_base = 2 + plan[0] + plan[1]
-    toff_base = mask_base + n_eval
+    n_in, n_eval, link_base, weight_base, mask_base, toff_base = _offsets(ci, plan)
     for j in range(lo, hi):
         e = plan[j]
         row = _NET_HEADER + _NET_NODE * e
