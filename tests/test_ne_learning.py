@@ -156,6 +156,24 @@ def test_substrate_decisions_do_not_depend_on_the_weight_range():
         assert (a == b).all()
 
 
+def test_substrate_actions_of_a_lazy_substrate_are_those_of_the_full_one():
+    """The evolution loop's controller builds lazy substrates (no weight decoded yet): the diagnostics
+    must decode them, not read NaN weights (an argmax over NaN sums always says "hold")."""
+    from kat.ne.diagnostics import substrate_actions
+    from kat.policies.substrate import build_substrate, lazy_substrate
+
+    run = evolve(RunSpec("hyperneat", "os", "3v2", 1, 1, SMALL), progress=None)
+    gc = _cppn_config().genome_config
+    rng = np.random.default_rng(1)
+    bev = rng.choice([0.0, 0.3, -0.3, 1.0, -1.0], size=(200, 400), p=[0.8, 0.05, 0.05, 0.05, 0.05])
+    cells = rng.integers(0, 400, size=(200, 3))
+    lazy_actions = []
+    for genome in list(run.population.genomes.values())[:4]:
+        lazy = substrate_actions(lazy_substrate(genome, gc), bev, cells)
+        assert (lazy == substrate_actions(build_substrate(genome, gc), bev, cells)).all()
+        lazy_actions.append(lazy)
+    assert any((a != 0).any() for a in lazy_actions)
+
 def test_learning_bench_runs_source_and_both_target_modes():
     from kat.ne.learning_bench import LearningPlan, run_learning
 
@@ -196,3 +214,36 @@ def test_learning_table_from_a_workflows_results(tmp_path, capsys):
     assert "neat       without  4v3   3" in out and "0.516" in out  # Table A.1's NEAT ONS 4v3 with transfer
     with pytest.raises(ValueError, match="no finished NE runs"):
         curves_from_results(tmp_path / "nothing")
+
+
+def test_fitted_cppn_genome_paints_the_weights_of_its_parameters():
+    """cppn_genome(fit_cppn's parameters) is a real CPPN: kat's substrate path paints exactly the weights
+    the fit's model computes, W = 5 * bipolar_sigmoid(sum_h a_h G(u_h . q + c_h) + lin . q + d)."""
+    from kat.ne.imitation import _bsig, _unpack, cppn_genome
+    from kat.policies.substrate import N_CELLS, N_LINKS, build_substrate, cell_coordinates
+
+    hidden = 3
+    theta = np.random.default_rng(2).uniform(-2.0, 2.0, 6 * hidden + 5)
+    gc = _cppn_config().genome_config
+    floats = build_substrate(cppn_genome(theta, hidden, gc), gc).floats
+    u, c, a, lin, d = _unpack(theta, hidden)
+    xy = cell_coordinates()
+    rng = np.random.default_rng(3)
+    for out, inp in rng.integers(0, N_CELLS, size=(50, 2)):
+        q = np.concatenate([xy[inp], xy[out]])
+        z = np.exp(-2.5 * (u @ q + c) ** 2) @ a + lin @ q + d
+        assert floats[out * N_CELLS + inp] == pytest.approx(5.0 * _bsig(z), abs=1e-12)
+    q = np.concatenate([[0.0, 0.0], xy[7]])  # the bias query of output cell 7
+    z = np.exp(-2.5 * (u @ q + c) ** 2) @ a + lin @ q + d
+    assert floats[N_LINKS + 7] == pytest.approx(5.0 * _bsig(z), abs=1e-12)
+
+
+def test_supervised_and_fit_cppn_diagnostics_run(capsys):
+    from kat.ne.diagnose import main
+
+    main(["supervised", "--regime", "study", "--methods", "hyperneat", "neat", "--pop", "6", "--generations",
+          "2", "--train-episodes", "2", "--test-episodes", "1", "--episodes", "3"])
+    main(["fit-cppn", "--hidden", "2", "--restarts", "1", "--max-iter", "5", "--train-episodes", "2",
+          "--test-episodes", "1", "--episodes", "3"])
+    out = capsys.readouterr().out
+    assert "hyperneat best" in out and "neat best" in out and "2 Gaussian nodes, restart 0" in out

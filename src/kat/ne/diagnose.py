@@ -235,6 +235,84 @@ def cmd_imitate(args) -> None:
           f"{prof.pass_share[0]:.3f}", flush=True)
 
 
+def cmd_supervised(args) -> None:
+    """Evolve controllers with the run's own genome, mutation and speciation settings on a smooth
+    objective, the share of hand-coded decision states at which they take the hand-coded action, and
+    play the best one: can the search find a hand-coded-like policy when the fitness is dense and
+    noise-free?"""
+    import neat
+
+    from kat.ne.diagnostics import policy_actions
+    from kat.ne.imitation import decision_states
+    from kat.policies.baselines import HandCoded
+
+    sim = REGIMES[args.regime]()
+    task = Task.parse(args.task)
+    train = decision_states(task, sim, args.seed, args.train_episodes, 0)
+    test = decision_states(task, sim, args.seed, args.test_episodes, 5000)
+    print(f"{args.regime} {task.name}: {len(train.action)} / {len(test.action)} decision states; always hold "
+          f"agrees on {(train.action == 0).mean():.3f} / {(test.action == 0).mean():.3f}", flush=True)
+    hand = action_profile([HandCoded()], task, sim, args.episodes, args.seed, 10**6)
+    settings = _settings(args)
+    for method in args.methods:
+        config = make_config(settings, genome_config_section(method, settings, task),
+                             mutation_scheme(method, settings))
+        to_policy = controller(method, settings, task, config.genome_config)
+        population = neat.Population(config, seed=args.seed)
+        if method == "hyperneat" and settings.cppn_leo_seed:
+            from kat.policies.substrate import seed_population
+
+            seed_population(population)
+
+        def fitness(genomes, _config, population=population, to_policy=to_policy, method=method):
+            for _, genome in genomes:
+                genome.fitness = float((policy_actions(to_policy(genome), train) == train.action).mean())
+            scores = [g.fitness for _, g in genomes]
+            sizes = np.mean([len(g.nodes) + len(g.connections) for _, g in genomes])
+            print(f"  {method} generation {population.generation + 1:>3}: best agreement {max(scores):.3f}, "
+                  f"mean {np.mean(scores):.3f}, complexity {sizes:.1f}", flush=True)
+
+        best = population.run(fitness, args.generations)
+        policy = to_policy(best)
+        prof = action_profile([policy], task, sim, args.episodes, args.seed, 10**6)
+        agree = [(policy_actions(policy, s) == s.action).mean() for s in (train, test)]
+        print(f"  {method} best ({len(best.nodes)} nodes, {len(best.connections)} connections): agreement "
+              f"train {agree[0]:.3f} test {agree[1]:.3f}; hold {prof.hold_seconds[0]:.2f} s, "
+              f"pass share {prof.pass_share[0]:.3f} (hand-coded on the same episodes "
+              f"{hand.hold_seconds[0]:.2f} s)", flush=True)
+
+
+def cmd_fit_cppn(args) -> None:
+    """Fit small CPPNs (Gaussian hidden nodes, bipolar-sigmoid weight output) to the hand-coded decisions
+    by gradient, build their substrates through kat's CPPN path and play them: which substrates the
+    thesis's CPPN functions can express at a size evolution reaches."""
+    from kat.ne.diagnostics import policy_actions
+    from kat.ne.imitation import cppn_genome, decision_states, fit_cppn
+    from kat.policies.baselines import HandCoded
+    from kat.policies.substrate import build_substrate
+
+    sim = REGIMES[args.regime]()
+    task = Task.parse(args.task)
+    train = decision_states(task, sim, args.seed, args.train_episodes, 0)
+    test = decision_states(task, sim, args.seed, args.test_episodes, 5000)
+    print(f"{args.regime} {task.name}: {len(train.action)} / {len(test.action)} decision states; always hold "
+          f"agrees on {(test.action == 0).mean():.3f} of the test states", flush=True)
+    settings = NESettings()
+    config = make_config(settings, genome_config_section("hyperneat", settings, task))
+    for hidden in args.hidden:
+        for restart in range(args.restarts):
+            theta = fit_cppn(train, hidden, seed=args.seed + restart, max_iter=args.max_iter)
+            genome = cppn_genome(theta, hidden, config.genome_config)
+            policy = build_substrate(genome, config.genome_config)
+            agree = [(policy_actions(policy, s) == s.action).mean() for s in (train, test)]
+            prof = action_profile([policy], task, sim, args.episodes, args.seed, 10**6)
+            print(f"  {hidden:>2} Gaussian nodes, restart {restart}: agreement train {agree[0]:.3f} test "
+                  f"{agree[1]:.3f}; hold {prof.hold_seconds[0]:.2f} s, pass share {prof.pass_share[0]:.3f}",
+                  flush=True)
+    hand = action_profile([HandCoded()], task, sim, args.episodes, args.seed, 10**6)
+    print(f"  hand-coded on the same episodes: hold {hand.hold_seconds[0]:.2f} s", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m kat.ne.diagnose", description=__doc__)
     sub = parser.add_subparsers(dest="experiment", required=True)
@@ -291,6 +369,25 @@ def main(argv: list[str] | None = None) -> int:
     im.add_argument("--l2", type=float, default=1e-4)
     im.add_argument("--seed", type=int, default=0)
     im.set_defaults(func=cmd_imitate)
+
+    sv = sub.add_parser("supervised", help="evolve CPPNs to agree with the hand-coded decisions, then play")
+    common(sv)
+    sv.add_argument("--train-episodes", type=int, default=40)
+    sv.add_argument("--test-episodes", type=int, default=20)
+    sv.add_argument("--episodes", type=int, default=200, help="episodes to measure hold time")
+    sv.set_defaults(func=cmd_supervised)
+
+    fc = sub.add_parser("fit-cppn", help="fit small CPPNs to the hand-coded decisions by gradient, then play")
+    fc.add_argument("--regime", choices=sorted(REGIMES), default="study")
+    fc.add_argument("--task", default="3v2")
+    fc.add_argument("--hidden", type=int, nargs="+", default=[2, 4, 8])
+    fc.add_argument("--restarts", type=int, default=2)
+    fc.add_argument("--max-iter", type=int, default=300)
+    fc.add_argument("--train-episodes", type=int, default=30)
+    fc.add_argument("--test-episodes", type=int, default=15)
+    fc.add_argument("--episodes", type=int, default=200, help="episodes to measure hold time")
+    fc.add_argument("--seed", type=int, default=0)
+    fc.set_defaults(func=cmd_fit_cppn)
 
     args = parser.parse_args(argv)
     args.func(args)

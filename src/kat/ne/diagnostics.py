@@ -81,9 +81,10 @@ def replication(policies: list[Policy], task: Task | str, sim: SimParams, trials
 def substrate_actions(policy: Policy, bev: np.ndarray, cells: np.ndarray) -> np.ndarray:
     """A HYPERNEAT policy's action at each state (``bev`` (n, 400), candidate ``cells`` (n, K)): the
     argmax of ``b[c] + W[c] @ bev`` over the candidates, ties to the lower action."""
-    from kat.policies.substrate import substrate_weights
+    from kat.policies.substrate import complete_substrate, substrate_weights
 
-    w, b = substrate_weights(policy)
+    # a lazy substrate (what the evolution loop's controller builds) has decoded none of its weights yet
+    w, b = substrate_weights(complete_substrate(policy))
     s = np.einsum("nkc,nc->nk", w[cells], bev) + b[cells]
     return np.argmax(s, axis=1)
 

@@ -135,3 +135,116 @@ def agreement(weights: np.ndarray, states: DecisionStates, bias: np.ndarray | No
     if bias is not None:
         s = s + bias[states.cells]
     return float((np.argmax(s, axis=1) == states.action).mean())
+
+
+# ---- a small CPPN fitted by gradient: can the thesis's CPPN functions express a useful substrate? ----
+
+def _bsig(z: np.ndarray) -> np.ndarray:
+    """The bipolar sigmoid of Table 4.4 (kat.policies.activations.bipolar_sigmoid)."""
+    return 2.0 / (1.0 + np.exp(-np.clip(4.9 * z, -60.0, 60.0))) - 1.0
+
+
+def _cppn_pairs(states: DecisionStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The CPPN queries the candidates' sums read: (inputs (p, 4) = (x1, y1, x2, y2), the BEV value the
+    weight multiplies (p,), the flat (state, candidate) index (p,)), bias queries included (from (0, 0),
+    value 1)."""
+    from kat.policies.substrate import cell_coordinates
+
+    xy = cell_coordinates()
+    n, k = states.cells.shape
+    rows, cols = np.nonzero(states.bev)
+    inputs, values, seg = [], [], []
+    for j in range(k):
+        out = states.cells[rows, j]
+        inputs.append(np.column_stack([xy[cols], xy[out]]))
+        values.append(states.bev[rows, cols])
+        seg.append(rows * k + j)
+    cells = states.cells.ravel()
+    inputs.append(np.column_stack([np.zeros((n * k, 2)), xy[cells]]))
+    values.append(np.ones(n * k))
+    seg.append(np.arange(n * k))
+    return np.concatenate(inputs), np.concatenate(values), np.concatenate(seg)
+
+
+def _unpack(theta: np.ndarray, hidden: int):
+    u = theta[:4 * hidden].reshape(hidden, 4)
+    c = theta[4 * hidden:5 * hidden]
+    a = theta[5 * hidden:6 * hidden]
+    lin = theta[6 * hidden:6 * hidden + 4]
+    d = theta[6 * hidden + 4]
+    return u, c, a, lin, d
+
+
+def fit_cppn(states: DecisionStates, hidden: int = 8, seed: int = 0, l2: float = 1e-4, max_iter: int = 400,
+             weight_range: float = 5.0) -> np.ndarray:
+    """Parameters of a CPPN with ``hidden`` Gaussian nodes (e^(-2.5 z^2)) on (x1, y1, x2, y2) and a
+    bipolar-sigmoid weight output fed by them and by the inputs, every expressed weight
+    ``weight_range * output``, fitted to the hand-coded decisions by conditional-logit maximum likelihood
+    (as :func:`fit_kernel`) with every parameter in [-5, 5] (the CPPN genome's bounds). Layout: hidden
+    weights (hidden x 4), hidden biases, output weights from the hidden nodes, from the inputs, output
+    bias. Turn it into a genome with :func:`cppn_genome`."""
+    from scipy.optimize import minimize
+
+    x, v, seg = _cppn_pairs(states)
+    n, k = states.cells.shape
+    y = states.action
+
+    def loss(theta):
+        u, c, a, lin, d = _unpack(theta, hidden)
+        pre = x @ u.T + c  # (p, h)
+        g = np.exp(-2.5 * pre * pre)
+        z = g @ a + x @ lin + d
+        w = weight_range * _bsig(z)
+        s = np.bincount(seg, weights=v * w, minlength=n * k).reshape(n, k)
+        s = s - s.max(axis=1, keepdims=True)
+        p = np.exp(s)
+        p /= p.sum(axis=1, keepdims=True)
+        nll = -np.log(p[np.arange(n), y] + 1e-300).mean() + l2 * theta @ theta
+        ds = p.copy()
+        ds[np.arange(n), y] -= 1.0
+        ds = ds.ravel() / n
+        b = _bsig(z)
+        dz = ds[seg] * v * weight_range * 4.9 * 0.5 * (1.0 - b * b)
+        dpre = dz[:, None] * a[None, :] * (-5.0 * pre * g)
+        grad = np.concatenate([(dpre.T @ x).ravel(), dpre.sum(axis=0), g.T @ dz, x.T @ dz, [dz.sum()]])
+        return nll, grad + 2 * l2 * theta
+
+    rng = np.random.default_rng(seed)
+    theta0 = rng.uniform(-1.0, 1.0, 6 * hidden + 5)
+    res = minimize(loss, theta0, jac=True, method="L-BFGS-B", bounds=[(-5.0, 5.0)] * len(theta0),
+                   options={"maxiter": max_iter})
+    return res.x
+
+
+def cppn_genome(theta: np.ndarray, hidden: int, genome_config, key: int = 0):
+    """The neat-python CPPN genome of :func:`fit_cppn`'s parameters: its hidden nodes ``thesis_gauss``,
+    the weight output ``bipolar_sigmoid``, the LEO output a constant positive (every link expressed)."""
+    from kat.ne.mutation import KatGenome
+    from kat.policies.substrate import LEO_OUTPUT, WEIGHT_OUTPUT
+
+    u, c, a, lin, d = _unpack(theta, hidden)
+    genome = KatGenome(key)
+    genome.nodes = {}
+    genome.connections = {}
+    inputs = list(genome_config.input_keys)
+    numbers = iter(range(1, 10**6))  # the genome is not evolved further: any distinct innovations
+
+    def link(src: int, dst: int, weight: float) -> None:
+        genome.add_connection(genome_config, src, dst, float(weight), True, innovation=next(numbers))
+
+    for out, bias, act in ((WEIGHT_OUTPUT, d, "bipolar_sigmoid"), (LEO_OUTPUT, 5.0, "bipolar_sigmoid")):
+        node = genome.create_node(genome_config, out)
+        node.bias, node.response, node.activation, node.aggregation = float(bias), 1.0, act, "sum"
+        genome.nodes[out] = node
+    for h in range(hidden):
+        key_h = LEO_OUTPUT + 1 + h
+        node = genome.create_node(genome_config, key_h)
+        node.bias, node.response, node.activation, node.aggregation = float(c[h]), 1.0, "thesis_gauss", "sum"
+        genome.nodes[key_h] = node
+        for i, src in enumerate(inputs):
+            link(src, key_h, u[h, i])
+        link(key_h, WEIGHT_OUTPUT, a[h])
+    for i, src in enumerate(inputs):
+        link(src, WEIGHT_OUTPUT, lin[i])
+    return genome
+
