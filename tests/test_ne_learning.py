@@ -244,6 +244,7 @@ def test_supervised_and_fit_cppn_diagnostics_run(capsys):
     main(["supervised", "--regime", "study", "--methods", "hyperneat", "neat", "--pop", "6", "--generations",
           "2", "--train-episodes", "2", "--test-episodes", "1", "--episodes", "3"])
     main(["fit-cppn", "--hidden", "2", "--restarts", "1", "--max-iter", "5", "--train-episodes", "2",
-          "--test-episodes", "1", "--episodes", "3"])
+          "--test-episodes", "1", "--episodes", "3", "--play-tasks", "4v3"])
     out = capsys.readouterr().out
     assert "hyperneat best" in out and "neat best" in out and "2 Gaussian nodes, restart 0" in out
+    assert "the same CPPN in 4v3" in out and "hand-coded on the same episodes of 4v3" in out

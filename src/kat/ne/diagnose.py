@@ -309,8 +309,15 @@ def cmd_fit_cppn(args) -> None:
             print(f"  {hidden:>2} Gaussian nodes, restart {restart}: agreement train {agree[0]:.3f} test "
                   f"{agree[1]:.3f}; hold {prof.hold_seconds[0]:.2f} s, pass share {prof.pass_share[0]:.3f}",
                   flush=True)
-    hand = action_profile([HandCoded()], task, sim, args.episodes, args.seed, 10**6)
-    print(f"  hand-coded on the same episodes: hold {hand.hold_seconds[0]:.2f} s", flush=True)
+            for other in args.play_tasks:  # the same CPPN, unchanged, in a bigger task (as transfer does)
+                there = action_profile([policy], other, sim, args.episodes, args.seed, 10**6)
+                print(f"      the same CPPN in {other}: hold {there.hold_seconds[0]:.2f} s, pass share "
+                      f"{there.pass_share[0]:.3f}", flush=True)
+            if args.save:
+                np.save(f"{args.save}-h{hidden}-r{restart}.npy", theta)
+    for other in [task.name, *args.play_tasks]:
+        hand = action_profile([HandCoded()], other, sim, args.episodes, args.seed, 10**6)
+        print(f"  hand-coded on the same episodes of {other}: hold {hand.hold_seconds[0]:.2f} s", flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -387,6 +394,8 @@ def main(argv: list[str] | None = None) -> int:
     fc.add_argument("--test-episodes", type=int, default=15)
     fc.add_argument("--episodes", type=int, default=200, help="episodes to measure hold time")
     fc.add_argument("--seed", type=int, default=0)
+    fc.add_argument("--play-tasks", nargs="*", default=[], help="also play each fitted CPPN in these tasks")
+    fc.add_argument("--save", default=None, help="save each fit's parameters to SAVE-h<nodes>-r<restart>.npy")
     fc.set_defaults(func=cmd_fit_cppn)
 
     args = parser.parse_args(argv)

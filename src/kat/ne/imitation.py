@@ -180,9 +180,11 @@ def fit_cppn(states: DecisionStates, hidden: int = 8, seed: int = 0, l2: float =
     """Parameters of a CPPN with ``hidden`` Gaussian nodes (e^(-2.5 z^2)) on (x1, y1, x2, y2) and a
     bipolar-sigmoid weight output fed by them and by the inputs, every expressed weight
     ``weight_range * output``, fitted to the hand-coded decisions by conditional-logit maximum likelihood
-    (as :func:`fit_kernel`) with every parameter in [-5, 5] (the CPPN genome's bounds). Layout: hidden
-    weights (hidden x 4), hidden biases, output weights from the hidden nodes, from the inputs, output
-    bias. Turn it into a genome with :func:`cppn_genome`."""
+    (as :func:`fit_kernel`) with every parameter in [-5, 5] (the CPPN genome's bounds). The likelihood
+    reads the sums times a fitted temperature ``e^t`` (the substrate's argmax does not depend on it; it
+    keeps the softmax from saturating at weights of +-5). Layout: hidden weights (hidden x 4), hidden
+    biases, output weights from the hidden nodes, from the inputs, output bias, then ``t``. Turn it into a
+    genome with :func:`cppn_genome`."""
     from scipy.optimize import minimize
 
     x, v, seg = _cppn_pairs(states)
@@ -191,28 +193,34 @@ def fit_cppn(states: DecisionStates, hidden: int = 8, seed: int = 0, l2: float =
 
     def loss(theta):
         u, c, a, lin, d = _unpack(theta, hidden)
+        temperature = np.exp(theta[-1])
         pre = x @ u.T + c  # (p, h)
         g = np.exp(-2.5 * pre * pre)
         z = g @ a + x @ lin + d
         w = weight_range * _bsig(z)
-        s = np.bincount(seg, weights=v * w, minlength=n * k).reshape(n, k)
+        raw = np.bincount(seg, weights=v * w, minlength=n * k).reshape(n, k)
+        s = temperature * raw
         s = s - s.max(axis=1, keepdims=True)
         p = np.exp(s)
         p /= p.sum(axis=1, keepdims=True)
-        nll = -np.log(p[np.arange(n), y] + 1e-300).mean() + l2 * theta @ theta
+        nll = -np.log(p[np.arange(n), y] + 1e-300).mean()
         ds = p.copy()
         ds[np.arange(n), y] -= 1.0
         ds = ds.ravel() / n
+        dt = float(ds @ raw.ravel()) * temperature
+        ds = ds * temperature
         b = _bsig(z)
         dz = ds[seg] * v * weight_range * 4.9 * 0.5 * (1.0 - b * b)
         dpre = dz[:, None] * a[None, :] * (-5.0 * pre * g)
-        grad = np.concatenate([(dpre.T @ x).ravel(), dpre.sum(axis=0), g.T @ dz, x.T @ dz, [dz.sum()]])
-        return nll, grad + 2 * l2 * theta
+        grad = np.concatenate([(dpre.T @ x).ravel(), dpre.sum(axis=0), g.T @ dz, x.T @ dz, [dz.sum()], [dt]])
+        penalty = theta.copy()
+        penalty[-1] = 0.0
+        return nll + l2 * penalty @ penalty, grad + 2 * l2 * penalty
 
     rng = np.random.default_rng(seed)
-    theta0 = rng.uniform(-1.0, 1.0, 6 * hidden + 5)
-    res = minimize(loss, theta0, jac=True, method="L-BFGS-B", bounds=[(-5.0, 5.0)] * len(theta0),
-                   options={"maxiter": max_iter})
+    theta0 = np.append(rng.uniform(-1.0, 1.0, 6 * hidden + 5), -2.0)
+    bounds = [(-5.0, 5.0)] * (6 * hidden + 5) + [(-10.0, 5.0)]
+    res = minimize(loss, theta0, jac=True, method="L-BFGS-B", bounds=bounds, options={"maxiter": max_iter})
     return res.x
 
 
