@@ -24,6 +24,32 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/replays.smk"
 
 
+# The job server (README, "The job server"; docs/reliability.md): on a local run, the ne_run, td_run and
+# baselines jobs hand their work to a warm `kat serve` that forks per job, instead of each paying an
+# interpreter, kat's imports and numba's set-up. Cluster runs (SLURM: jobs on other nodes) and
+# KAT_JOB_SERVER=0 run every job in-process; the outputs are the same bytes either way.
+JOB_SERVER = {}
+
+
+onstart:
+    if workflow.local_exec and workflow.is_main_process:
+        from kat.serve import launch
+
+        JOB_SERVER["proc"] = launch.start(".snakemake/kat-serve.log")
+
+
+onsuccess:
+    from kat.serve import launch
+
+    launch.stop(JOB_SERVER.pop("proc", None))
+
+
+onerror:
+    from kat.serve import launch
+
+    launch.stop(JOB_SERVER.pop("proc", None))
+
+
 rule all:
     input:
         baseline_outputs(),

@@ -288,6 +288,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_replay_parser(sub)
 
+    from kat.serve.cli import add_serve_parser
+
+    add_serve_parser(sub)
+
     bench = sub.add_parser("bench", help="benchmarks (same as python -m kat.bench)", add_help=False)
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     bench.set_defaults(func=cmd_bench)

@@ -2,7 +2,8 @@
 (its imports, the provenance record, one generation of 16 genomes x 5 trials with checkpointing on, the
 artifacts and their sidecars), timed as fresh processes next to a bare ``python -c pass`` in the same run,
 and taken apart: what the imports, numba's first kernel call, the science and Snakemake's ``script:``
-preamble each add.
+preamble each add; and the same job handed to a warm job server (kat.serve), as the workflow runs it
+locally: the client process plus the server's forked child.
 
 Used by ``python -m kat.bench overhead`` and by ``kat estimate`` (the per-job cost of every job)."""
 
@@ -41,6 +42,9 @@ for name in NE_ARTIFACTS:
 # the imports of a Snakemake `script:` job's preamble (the unpickled object needs the same modules)
 PREAMBLE_CODE = ("import pickle; from snakemake.logging import logger; "
                  "from snakemake.iocontainers import Snakemake\n")
+# the served job: a script as workflow/scripts/ne_run.py is, the hand-off first (run from a file: the
+# server runs the client's script file in its fork)
+SERVED_CODE = PREAMBLE_CODE + "from kat.serve.client import hand_off\nhand_off()\n" + JOB_CODE
 IMPORT_CODE = "import kat.layout, kat.ne.run, kat.provenance"
 # the imports, then numba's target context: what the first call of any compiled kernel (even one loaded
 # from the cache) sets up, registering numba's implementations (this imports scipy.linalg for BLAS)
@@ -94,11 +98,35 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def _run(args: list[str], cwd: Path) -> tuple[float, float, str]:
-    """(wall s, CPU s, stdout) of a fresh process."""
-    start, start_cpu = time.perf_counter(), _children_cpu()
-    proc = subprocess.run(args, cwd=cwd, check=True, stdout=subprocess.PIPE, text=True)
-    return time.perf_counter() - start, _children_cpu() - start_cpu, proc.stdout
+def _process_cpu(pid: int | None) -> float:
+    """CPU seconds of process ``pid`` and its reaped children (Linux /proc; 0 without a pid)."""
+    if pid is None:
+        return 0.0
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return sum(int(f) for f in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+
+
+def _run(args: list[str], cwd: Path, env: dict | None = None,
+         server: int | None = None) -> tuple[float, float, str]:
+    """(wall s, CPU s, stdout) of a fresh process (with the CPU the job ``server`` spent meanwhile)."""
+    start, start_cpu, start_server = time.perf_counter(), _children_cpu(), _process_cpu(server)
+    proc = subprocess.run(args, cwd=cwd, check=True, stdout=subprocess.PIPE, text=True, env=env)
+    cpu = _children_cpu() - start_cpu + _process_cpu(server) - start_server
+    return time.perf_counter() - start, cpu, proc.stdout
+
+
+def _start_server(folder: Path, env: dict) -> subprocess.Popen | None:
+    """A job server for this checkout's code on a socket in ``folder`` (None where there is none: no
+    fork, no /proc)."""
+    if not (hasattr(os, "fork") and Path("/proc/self/stat").exists()):
+        return None
+    proc = subprocess.Popen([sys.executable, "-m", "kat.serve", "--idle-timeout", "600"], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                            start_new_session=True)
+    if not proc.stdout.readline().startswith("ready "):
+        proc.wait()
+        raise RuntimeError("the job server did not start (python -m kat.serve --verbose says why)")
+    return proc
 
 
 def _checkout() -> Path:
@@ -123,14 +151,18 @@ def _job_args(method: str, sim: dict | None) -> list[str]:
 
 
 def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable,
-            parts: bool = False, sim: dict | None = None) -> dict:
+            parts: bool = False, sim: dict | None = None, server: bool = False) -> dict:
     """Median wall and CPU seconds (``*_s``, ``*_cpu_s``) of fresh processes: a bare interpreter
     (``bare``), the tiny job (``job``), the job under Snakemake's script preamble (``preamble``: what a
-    workflow job runs) and, with ``parts``, the job's imports (``imports``), those plus numba's target
-    context (``kernel``) and the job forked from a warm process (``fork``); ``sim``: the simulator
-    parameters (default: kat.sim.SimParams'). ``overhead_s`` is the wall of
-    the job under the preamble minus the bare one's; the CPU seconds are what it costs on an idle core
-    (on a shared machine the wall also holds the waiting)."""
+    workflow job runs without a job server) and, with ``parts``, the job's imports (``imports``), those
+    plus numba's target context (``kernel``) and the job forked from a warm process (``fork``); with
+    ``server``, the job handed to a warm job server (``served``: the client process's CPU plus the
+    server's, i.e. its forked child's); ``sim``: the simulator parameters (default: kat.sim.SimParams').
+    ``overhead_s`` is the wall of the job under the preamble minus the bare one's; the CPU seconds are
+    what it costs on an idle core (on a shared machine the wall also holds the waiting). Every process
+    runs with the one-thread environment Snakemake gives a ``threads: 1`` job."""
+    from kat.serve.protocol import ONE_THREAD, SERVER_VAR
+
     cwd = _checkout()
     args = _job_args(method, sim)
     codes = {"bare": "pass", "job": JOB_CODE, "preamble": PREAMBLE_CODE + JOB_CODE}
@@ -139,19 +171,35 @@ def measure(repeats: int = 3, method: str = "neat", python: str = sys.executable
     wall: dict[str, list[float]] = {k: [] for k in codes}
     cpu: dict[str, list[float]] = {k: [] for k in codes}
     with tempfile.TemporaryDirectory() as tmp:
-        for r in range(repeats + 1):  # the first round warms the file and numba caches, not timed
-            for name, code in codes.items():  # interleaved: a load change hits every part alike
-                out = Path(tmp) / f"{name}{r}"
-                w, c, _ = _run([python, "-c", code, *args, str(out)], cwd)
-                if name in ("job", "preamble") and not (out / "generations.parquet.prov.json").exists():
-                    raise RuntimeError("the tiny job wrote no provenance sidecar")
-                if r:
-                    wall[name].append(w)
-                    cpu[name].append(c)
+        env = dict(os.environ, **{k: "1" for k in ONE_THREAD}, KAT_SERVER_DIR=f"{tmp}/sockets")
+        env.pop(SERVER_VAR, None)
+        served = _start_server(Path(tmp), env) if server else None
+        if served is not None:
+            script = Path(tmp) / "served_job.py"
+            script.write_text(SERVED_CODE)
+            codes["served"] = str(script)
+            wall["served"], cpu["served"] = [], []
+        try:
+            for r in range(repeats + 1):  # the first round warms the file and numba caches, not timed
+                for name, code in codes.items():  # interleaved: a load change hits every part alike
+                    out = Path(tmp) / f"{name}{r}"
+                    run = [python, code] if name == "served" else [python, "-c", code]
+                    w, c, _ = _run([*run, *args, str(out)], cwd, env,
+                                   served.pid if name == "served" else None)
+                    if name in ("job", "preamble", "served") and not (
+                            out / "generations.parquet.prov.json").exists():
+                        raise RuntimeError(f"the tiny job ({name}) wrote no provenance sidecar")
+                    if r:
+                        wall[name].append(w)
+                        cpu[name].append(c)
+        finally:
+            if served is not None:
+                served.terminate()
+                served.wait()
         result = {f"{k}_s": statistics.median(v) for k, v in wall.items()}
         result |= {f"{k}_cpu_s": statistics.median(v) for k, v in cpu.items()}
         if parts and hasattr(os, "fork"):
-            _, _, text = _run([python, "-c", FORK_CODE, JOB_CODE, *args, tmp, str(repeats)], cwd)
+            _, _, text = _run([python, "-c", FORK_CODE, JOB_CODE, *args, tmp, str(repeats)], cwd, env)
             result["fork_cpu_s"], result["fork_s"] = map(float, text.split())
     result["overhead_s"] = result["preamble_s"] - result["bare_s"]
     return result
@@ -163,8 +211,13 @@ def _yaml(path: Path) -> dict:
     return yaml.safe_load(path.read_text()) or {}
 
 
-def study_job_count(config_path: Path) -> int:
-    """The jobs of ``snakemake all`` for a config (kat.estimate's job list, which matches the DAG's)."""
+# the rules whose scripts hand their job to the job server (workflow/scripts/*: hand_off())
+SERVED_RULES = ("ne_run", "td_run", "baselines")
+
+
+def study_job_count(config_path: Path, rules: tuple[str, ...] | None = None) -> int:
+    """The jobs of ``snakemake all`` for a config (kat.estimate's job list, which matches the DAG's);
+    only those of ``rules`` when given."""
     from kat.estimate import Calibration, study_jobs
     from kat.study import Study
 
@@ -176,7 +229,7 @@ def study_job_count(config_path: Path) -> int:
         cal.ne_generation |= {(m, task): 0.0 for m in study.methods}
         cal.td_episode |= {(a, task): 0.0 for a in study.algorithms}
     cal.baseline_episode = {t: 0.0 for t in tasks}
-    return len(study_jobs(study, cal, tasks, 0))
+    return sum(rules is None or job.rule in rules for job in study_jobs(study, cal, tasks, 0))
 
 
 def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=sys.stdout) -> dict:
@@ -190,7 +243,7 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
     print(f"simulator: {sim or 'the defaults'} (config/config.yaml's)", file=out)
     rows = {}
     for method in ("neat", "hyperneat"):
-        m = measure(repeats, method, parts=True, sim=sim)
+        m = measure(repeats, method, parts=True, sim=sim, server=True)
         bare = m["bare_cpu_s"]
         m["fixed_cpu_s"] = m["preamble_cpu_s"] - bare
         rows[method] = m
@@ -201,7 +254,9 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
                  ("+ Snakemake's script: preamble", "preamble", "job"),
                  ("= one workflow job", "preamble", None)]
         if "fork_cpu_s" in m:
-            steps.append(("(the same job forked from a warm process: a job server's cost)", "fork", None))
+            steps.append(("(the same job forked from a process that ran it once)", "fork", None))
+        if "served_cpu_s" in m:
+            steps.append(("the job handed to `kat serve` (client + server's fork)", "served", None))
         print(f"{method}:", file=out)
         for label, key, minus in steps:
             c, w = m[f"{key}_cpu_s"], m[f"{key}_s"]
@@ -211,10 +266,25 @@ def bench_overhead(repeats: int = 5, target_s: float = 0.4, cores: int = 2, out=
         print(f"  fixed cost (job - bare interpreter): {m['fixed_cpu_s']:.3f} CPU s ({m['overhead_s']:.3f} s "
               f"wall), {m['preamble_cpu_s'] / bare:.0f} x the bare interpreter's CPU; target {target_s} s: "
               f"{'met' if m['fixed_cpu_s'] <= target_s else 'not met'}", file=out, flush=True)
+        if "served_cpu_s" in m:
+            m["served_fixed_cpu_s"] = m["served_cpu_s"] - bare
+            print(f"  fixed cost on the job server: {m['served_fixed_cpu_s']:.3f} CPU s "
+                  f"({m['served_s'] - m['bare_s']:.3f} s wall), {m['served_cpu_s'] / bare:.0f} x the bare "
+                  f"interpreter's CPU, {m['preamble_cpu_s'] / m['served_cpu_s']:.1f} x less than without; "
+                  f"target {target_s} s: {'met' if m['served_fixed_cpu_s'] <= target_s else 'not met'}",
+                  file=out, flush=True)
     if config_path.is_file():
         jobs = study_job_count(config_path)
         fixed = statistics.mean(r["fixed_cpu_s"] for r in rows.values())
         print(f"config/config.yaml: {jobs} jobs x {fixed:.2f} CPU s / {cores} cores = "
               f"{jobs * fixed / cores / 60:.1f} min of the study's wall time is fixed cost", file=out)
         rows["study"] = {"jobs": jobs, "fixed_cpu_s": fixed, "wall_s": jobs * fixed / cores}
+        if all("served_fixed_cpu_s" in rows[k] for k in ("neat", "hyperneat")):
+            served_jobs = study_job_count(config_path, SERVED_RULES)
+            served = statistics.mean(rows[k]["served_fixed_cpu_s"] for k in ("neat", "hyperneat"))
+            saved = served_jobs * (fixed - served) / cores
+            print(f"  with the job server ({', '.join(SERVED_RULES)}: {served_jobs} jobs at {served:.2f} "
+                  f"CPU s): {saved / 60:.1f} min less wall time "
+                  f"({served_jobs} x {fixed - served:.2f} s saved / {cores} cores)", file=out)
+            rows["study"] |= {"served_jobs": served_jobs, "served_fixed_cpu_s": served, "saved_wall_s": saved}
     return rows

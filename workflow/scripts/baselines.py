@@ -1,6 +1,12 @@
 """Snakemake adapter: evaluate the baseline policies in one task (logic in kat.sim.baseline_runs), then
 the artifact's provenance sidecar."""
 
+from kat.serve.client import hand_off
+
+# on a warm job server (`kat serve`, started by the Snakefile) this script runs in a fork of it and this
+# process exits here with the job's status; otherwise it goes on and runs the job itself
+hand_off()
+
 import time
 
 from kat.provenance import stable_record, write_sidecar

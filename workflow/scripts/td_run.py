@@ -1,5 +1,11 @@
 """Snakemake adapter: one TD cell (logic in kat.td.run.run_td), then its provenance sidecars."""
 
+from kat.serve.client import hand_off
+
+# on a warm job server (`kat serve`, started by the Snakefile) this script runs in a fork of it and this
+# process exits here with the job's status; otherwise it goes on and runs the job itself
+hand_off()
+
 import sys
 import time
 from pathlib import Path
