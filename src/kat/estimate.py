@@ -10,8 +10,9 @@ The calibration measures, in this process and at the study's own settings:
 * per task: the time of one baseline episode (the hand-coded policy);
 * one replay: recording a hand-coded episode and drawing its GIF and still strip (as ``replay.py`` does
   for a champion, at the workflow's frame limit), plus the analysis stack's imports;
-* the fixed cost of one job (kat.overhead: a tiny NE cell in a fresh process, minus nothing: it is what
-  every job pays before and after its science) and of one analysis job (importing the analysis stack).
+* the fixed cost of one job (kat.overhead: a tiny NE cell handed to the job server, kat.serve, as a
+  local run's run and baseline jobs are, minus nothing: it is what every such job pays before and after
+  its science) and of one analysis job (importing the analysis stack).
 
 A run's predicted cost is its job cost plus its generations (episodes) times the calibrated cost; the
 wall time schedules every job of the study's DAG (a bt run after its source run, the analysis after
@@ -113,11 +114,13 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
         cal.baseline_episode[name] = (time.process_time() - t0) / (baseline_episodes * len(baseline_policies))
     _say(progress, "baselines: " + ", ".join(f"{t} {1e6 * v:.0f} us" for t, v in cal.baseline_episode.items())
          + " per episode")
-    overhead = measure(repeats, study.methods[0], sim=study.sim.to_dict())
-    cal.job_overhead = overhead["preamble_cpu_s"]
-    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s, {overhead['preamble_s']:.2f} s wall "
-                   f"(a tiny NE cell in a fresh process under Snakemake's script preamble; "
-                   f"{overhead['job_cpu_s']:.2f} CPU s without the preamble)")
+    # a local run hands its run and baseline jobs to the job server (kat.serve): they pay its cost
+    overhead = measure(repeats, study.methods[0], sim=study.sim.to_dict(), server=True)
+    cal.job_overhead = overhead.get("served_cpu_s", overhead["preamble_cpu_s"])
+    served = "on the job server" if "served_cpu_s" in overhead else "in a fresh process (no job server here)"
+    _say(progress, f"one job's fixed cost: {cal.job_overhead:.2f} CPU s (a tiny NE cell {served}; "
+                   f"{overhead['preamble_cpu_s']:.2f} CPU s, {overhead['preamble_s']:.2f} s wall in a fresh "
+                   f"process under Snakemake's script preamble)")
     cal.analysis_job = _analysis_job_cost(repeats)
     _say(progress, f"one analysis job: {cal.analysis_job:.2f} s (a fresh process importing the analysis "
                    f"stack)")
