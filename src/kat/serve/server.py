@@ -1,9 +1,10 @@
 """``kat serve``: a warm process that runs workflow jobs in forks of itself.
 
-It imports what the jobs import and sets up numba's target context once, then, per request on its Unix
-socket (:mod:`kat.serve.protocol`), forks a child that takes the client's working directory,
-environment, umask, stdin, stdout and stderr (file descriptors passed over the socket), runs the
-client's script as ``python SCRIPT ARGS`` would, and exits with its status, which goes back to the client.
+It imports what the jobs import, sets up numba's target context and loads the cached kernels once
+(kat.serve.warm), then, per request on its Unix socket (:mod:`kat.serve.protocol`), forks a child that
+takes the client's working directory, environment, umask, stdin, stdout and stderr (file descriptors
+passed over the socket), runs the client's script as ``python SCRIPT ARGS`` would, and exits with its
+status, which goes back to the client.
 
 Fork-safety: the server never starts a thread (numba's threading layer, a thread pool, BLAS's or
 pyarrow's allocator threads); it checks it has one OS thread before it serves. It seeds nothing: each
