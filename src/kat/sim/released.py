@@ -948,9 +948,13 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         if dist(qx, qy, bx, by) / smax > c + kd or not in_field(bx, by, half):
             c += 1
             continue
-        if first != 100 and c > max(min_cycles, old) + 3 and not (
+        if first != 100 and (c > max(min_cycles, old) + 3 or d_intercept <= 0.5 * kd) and not (
                 dist(bx, by, oix, oiy) < min(1.0, min_old) and math.sqrt(vbx * vbx + vby * vby) > 0.6):
-            # neither test below can pass at this c whatever the approach gives: skip simulating it
+            # neither test below can pass at this c whatever the approach gives: skip simulating it.
+            # Once the first reachable count is known (min_cycles != 100), the approach's distance d
+            # matters only through them: the first needs the ball near the old intercept point and fast
+            # (excluded here), the second needs d_intercept > 0.5 kd and c within 3 of min_cycles or
+            # old. Nothing else reads d, and skipping leaves every variable as a failed test would.
             c += 1
             continue
         px, py, vx, vy, ang, cb, sb = ox, oy, ovx, ovy, obody, cos_body, sin_body
