@@ -96,8 +96,9 @@ N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
 # After them, GetOpen's inverse distances of this cycle: row CACHE_ROWS + j, column g holds
-# 1 / dist(player j, grid point g) (0 where they coincide; -1 not computed yet), filled as keepers'
-# congestion sums first need them (the same values for every keeper). Row CACHE_ROWS + n is spare.
+# 1 / dist(player j, grid point g) (0 where they coincide), filled for all players and grid points
+# when the cycle's first GetOpen needs them (the same values for every keeper; column 0 of row
+# CACHE_ROWS is -1 until then). Row CACHE_ROWS + n is spare.
 CACHE_OK = 2
 CACHE_OTHER = 3
 
@@ -184,9 +185,7 @@ def clear_cache(cache: np.ndarray) -> None:
     """Forget the previous cycle's predictions."""
     for r in range(N_MODES * N_PRED):
         cache[2 * r, CACHE_OK] = 0.0
-    for r in range(CACHE_ROWS, cache.shape[0]):
-        for g in range(cache.shape[1]):
-            cache[r, g] = -1.0
+    cache[CACHE_ROWS, 0] = -1.0
 
 
 @_jit
@@ -1045,6 +1044,23 @@ def in_cone_released(sx: float, sy: float, ex: float, ey: float, ox: float, oy: 
     return 0.0 <= dot <= uu and abs(wx * uy - wy * ux) < ratio * abs(dot)
 
 
+@nb.njit(cache=True, nogil=True, error_model="numpy")
+def inverse_distances(world: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray, out: np.ndarray) -> None:
+    """out[j, g] = 1 / dist(player j, grid point g), 0 where they coincide: the congestion terms of
+    GetOpen. One branch-free pass over all pairs (the numpy error model drops the division's zero test,
+    the coincident case is a select), so the compiler can vectorise it; sqrt and division are correctly
+    rounded in every lane, the same values as one pair at a time."""
+    for j in range(out.shape[0]):
+        wx = world[j, X]
+        wy = world[j, Y]
+        for g in range(grid_x.shape[0]):
+            dx = wx - grid_x[g]
+            dy = wy - grid_y[g]
+            v = 1.0 / math.sqrt(dx * dx + dy * dy)
+            # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
+            out[j, g] = 0.0 if dx == 0.0 and dy == 0.0 else v
+
+
 @_njit
 def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keepers: int, fx: float,
              fy: float, prm: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray, cache: np.ndarray) -> None:
@@ -1052,6 +1068,8 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
     from (fx, fy), ((0, 0) if none); within 1.5 m of it face the ball, else moveToPos(point, 15)."""
     n = world.shape[0] - 1
     ratio = prm[P_CONE]
+    if cache[CACHE_ROWS, 0] < 0.0:
+        inverse_distances(world, grid_x, grid_y, cache[CACHE_ROWS:CACHE_ROWS + n])
     best = 1000.0
     tx = 0.0
     ty = 0.0
@@ -1061,14 +1079,7 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
         cong = 0.0
         for j in range(n):
             if j != i:
-                v = cache[CACHE_ROWS + j, g]
-                if v < 0.0:
-                    # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
-                    v = 0.0
-                    if world[j, X] != gx or world[j, Y] != gy:
-                        v = 1.0 / dist(world[j, X], world[j, Y], gx, gy)
-                    cache[CACHE_ROWS + j, g] = v
-                cong += v
+                cong += cache[CACHE_ROWS + j, g]
                 if cong >= best:
                     # the terms are positive and a rounded sum never falls when a term >= 0 is added:
                     # the full sum cannot get below best either
