@@ -90,8 +90,12 @@ SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C#
 # The per-cycle prediction cache (rows of the episode's work array, see allocate_work): within one cycle
 # the world does not change, so every player's predicted ball position after c cycles depends only on
 # which velocity ball_velocity_for picks (its mode) and c, and cycles_to_point(o, me, point) only on o,
-# the point and whether o == me. Row 2 (mode * N_PRED + c): ball x, y, filled flag, then the cycles of
-# player o predicted by another player (column CACHE_OTHER + o); the next row: by itself (column o).
+# the point and whether o == me. Row 2 (mode * N_PRED + c): ball x, y, (for mode 0: the factor g(c) of
+# predict_ball, set at the episode's start), then the cycles of player o predicted by another player
+# (column CACHE_OTHER + o, -1 not computed yet); the next row: by itself (column o). All ball positions
+# are filled at the start of each cycle (fill_predictions), so the loops that read them call no function:
+# an array passed to a function inside a loop costs reference-count updates at every iteration, even
+# when the function is inlined.
 N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
@@ -99,7 +103,7 @@ CACHE_ROWS = 2 * N_MODES * N_PRED
 # 1 / dist(player j, grid point g) (0 where they coincide), filled for all players and grid points
 # when the cycle's first GetOpen needs them (the same values for every keeper; column 0 of row
 # CACHE_ROWS is -1 until then). Row CACHE_ROWS + n is spare.
-CACHE_OK = 2
+CACHE_G = 2
 CACHE_OTHER = 3
 
 
@@ -181,36 +185,45 @@ def ball_mode(mem: np.ndarray, i: int, cycles: int) -> int:
 
 
 @_jit
-def clear_cache(cache: np.ndarray) -> None:
-    """Forget the previous cycle's predictions."""
-    for r in range(N_MODES * N_PRED):
-        cache[2 * r, CACHE_OK] = 0.0
-    cache[CACHE_ROWS, 0] = -1.0
-
-
-@_jit
-def cached_ball(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
-                cache: np.ndarray) -> tuple[int, float, float]:
-    """predict_ball(me, c) for c < N_PRED through the cache: (the cache row, x, y)."""
-    row = 2 * (ball_mode(mem, me, c) * N_PRED + c)
-    if cache[row, CACHE_OK] == 0.0:
-        bx, by = predict_ball(world, mem, me, float(c), prm)
-        cache[row, 0] = bx
-        cache[row, 1] = by
-        cache[row, CACHE_OK] = 1.0
-        for o in range(world.shape[0] - 1):
-            cache[row, CACHE_OTHER + o] = -1.0
-            cache[row + 1, o] = -1.0
-    return row, cache[row, 0], cache[row, 1]
+def ball_factors(prm: np.ndarray, cache: np.ndarray) -> None:
+    """g(c) = (1 - decay^c) / (1 - decay) for c < N_PRED, predict_ball's factor (the same expression),
+    in column CACHE_G of the mode-0 rows: it depends only on the parameters."""
+    d = prm[P_BDECAY]
+    for c in range(N_PRED):
+        cache[2 * c, CACHE_G] = (1.0 - math.pow(d, float(c))) / (1.0 - d)
 
 
 @_njit
-def fill_ball_row(world: np.ndarray, mem: np.ndarray, me: int, c: int, prm: np.ndarray,
-                  cache: np.ndarray) -> None:
-    """Fill the cache row of predict_ball(me, c). The loops that read the cache call it only on a miss
-    and otherwise index the cache themselves: an array passed to a function inside a loop costs
-    reference-count updates at every iteration, even when the function is inlined."""
-    cached_ball(world, mem, me, c, prm, cache)
+def fill_predictions(world: np.ndarray, mem: np.ndarray, cache: np.ndarray) -> None:
+    """This cycle's cache: predict_ball(me, c) for every mode and c < N_PRED (the velocity
+    ball_velocity_for picks in that mode, times g(c), added to the ball's position: the same operations),
+    no cycles computed yet, GetOpen's inverse distances not filled. Mode 1's rows only when the ring
+    holds two positions (ball_mode picks mode 1 only then); c < 3 only for mode 0 (see ball_row)."""
+    n = world.shape[0] - 1
+    bx = world[n, X]
+    by = world[n, Y]
+    count = int(mem[n, R_COUNT])
+    for mode in range(N_MODES):
+        if mode == 0:
+            vx = world[n, VX]
+            vy = world[n, VY]
+        elif mode == 1:
+            if count <= 1:
+                continue
+            vx = (mem[n, R_X + count - 1] - mem[n, R_X]) / (count - 1)
+            vy = (mem[n, R_Y + count - 1] - mem[n, R_Y]) / (count - 1)
+        else:
+            vx = 0.0
+            vy = 0.0
+        for c in range(0 if mode == 0 else 3, N_PRED):
+            row = 2 * (mode * N_PRED + c)
+            g = cache[2 * c, CACHE_G]
+            cache[row, 0] = bx + vx * g
+            cache[row, 1] = by + vy * g
+            for o in range(n):
+                cache[row, CACHE_OTHER + o] = -1.0
+                cache[row + 1, o] = -1.0
+    cache[CACHE_ROWS, 0] = -1.0
 
 
 @_jit
@@ -404,18 +417,18 @@ def command_to_move(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: fl
 
 
 @_jit
-def cycles_for_distance(d: float, speed: float, prm: np.ndarray) -> int:
+def cycles_for_distance(d: float, speed: float, mm: Motion) -> int:
     """predictNrCyclesForDistance: full dashes along a straight line, then the remaining distance at
     the speed reached."""
     prev = -1.0
     cycles = 0
-    decay = prm[P_PDECAY]
-    kd = prm[P_KD]
+    decay = mm[MM_DECAY]
+    kd = mm[MM_KD]
     while d > kd and (abs(speed - prev) > 10e-5 or speed < 0.3) and cycles < 40:
         prev = speed
-        speed += prm[P_MAXPOWER] * prm[P_DASH_RATE]
-        if speed > prm[P_PSPEED]:
-            speed = prm[P_PSPEED]
+        speed += mm[MM_MAXPOWER] * mm[MM_DASH_RATE]
+        if speed > mm[MM_SPEED]:
+            speed = mm[MM_SPEED]
         d = max(0.0, d - speed)
         speed *= decay
         cycles += 1
@@ -426,57 +439,48 @@ def cycles_for_distance(d: float, speed: float, prm: np.ndarray) -> int:
 
 
 @_njit
-def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: float, ty: float,
-                    prm: np.ndarray) -> int:
-    """predictNrCyclesToPoint of player ``o`` as player ``me`` predicts it (exactly for itself, by
-    cycles_for_distance after the turns for others)."""
-    kd = prm[P_KD]
-    ox = world[o, X]
-    oy = world[o, Y]
+def cycles_to_point_of(ox: float, oy: float, ovx: float, ovy: float, obody: float, tx: float, ty: float,
+                       exact: bool, mm: Motion) -> int:
+    """predictNrCyclesToPoint of a player at (ox, oy) with velocity (ovx, ovy) and body ``obody``
+    (degrees): exactly (``exact``: as it predicts itself), else by cycles_for_distance after the turns
+    (as another player predicts it). Scalars only, so a loop can call it without reference counts."""
+    kd = mm[MM_KD]
     if dist(tx, ty, ox, oy) < kd:
         return 0
     ang_des = theta_deg(tx - ox, ty - oy)
-    ang = mem[o, M_BODY]
-    ovx = world[o, VX]
-    ovy = world[o, VY]
+    ang = obody
     px, py, vx, vy = ox, oy, ovx, ovy
     cycles = 0
-    mm = motion(prm)
-    kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
+    kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, mm)
     a = norm_deg(ang - ang_des)
     while kind == K_TURN and abs(a) > 20.0:
         cycles += 1
         px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, mm)
         if dist(tx, ty, px, py) < kd:
             return cycles
-        kind, value = command_to_move(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy, ang, mm)
+        kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, mm)
         a = norm_deg(ang - ang_des)
-    if o != me:
+    if not exact:
         along = vx * math.cos(ang * RAD) + vy * math.sin(ang * RAD)
-        return cycles + cycles_for_distance(dist(px, py, tx, ty), along, prm)
+        return cycles + cycles_for_distance(dist(px, py, tx, ty), along, mm)
     guard = 0
     c = math.cos(ang * RAD)
     s = math.sin(ang * RAD)
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
-        px, py, vx, vy, ang, c, s = move_step(ox, oy, ovx, ovy, mem[o, M_BODY], tx, ty, 1, px, py, vx, vy,
-                                              ang, c, s, mm)
+        px, py, vx, vy, ang, c, s = move_step(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, c, s,
+                                              mm)
         cycles += 1
         guard += 1
     return cycles
 
 
-@_njit
-def fill_cycles(world: np.ndarray, mem: np.ndarray, o: int, me: int, row: int, tx: float, ty: float,
-                prm: np.ndarray, cache: np.ndarray) -> float:
-    """cycles_to_point(o, me, point) for the point of cache row ``row``, stored in the cache; callers
-    read it there first (``cache[row + 1, o]`` when o == me, else ``cache[row, CACHE_OTHER + o]``; -1:
-    not computed this cycle)."""
-    v = float(cycles_to_point(world, mem, o, me, tx, ty, prm))
-    if o == me:
-        cache[row + 1, o] = v
-    else:
-        cache[row, CACHE_OTHER + o] = v
-    return v
+@_jit
+def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: float, ty: float,
+                    prm: np.ndarray) -> int:
+    """predictNrCyclesToPoint of player ``o`` as player ``me`` predicts it (exactly for itself, by
+    cycles_for_distance after the turns for others)."""
+    return cycles_to_point_of(world[o, X], world[o, Y], world[o, VX], world[o, VY], mem[o, M_BODY], tx, ty,
+                              o == me, motion(prm))
 
 
 @_njit
@@ -486,6 +490,7 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
     mode = ball_mode(mem, me, 3)
+    mm = motion(prm)
     min_cycles = 100
     fastest = -1
     cycles = -1
@@ -493,8 +498,6 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
         cycles += 1
         min_cycles = 100
         row = ball_row(mode, cycles)
-        if cache[row, CACHE_OK] == 0.0:
-            fill_ball_row(world, mem, me, cycles, prm, cache)
         bx = cache[row, 0]
         by = cache[row, 1]
         for p in range(lo, hi):
@@ -502,7 +505,12 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
             if d < min_cycles and d < cycles + 1:
                 v = cache[row + 1, p] if p == me else cache[row, CACHE_OTHER + p]
                 if v < 0.0:
-                    v = fill_cycles(world, mem, p, me, row, bx, by, prm, cache)
+                    v = float(cycles_to_point_of(world[p, X], world[p, Y], world[p, VX], world[p, VY],
+                                                 mem[p, M_BODY], bx, by, p == me, mm))
+                    if p == me:
+                        cache[row + 1, p] = v
+                    else:
+                        cache[row, CACHE_OTHER + p] = v
                 c = int(v)
                 if c < min_cycles:
                     min_cycles = c
@@ -526,6 +534,10 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     mode = ball_mode(mem, me, 3)
     ox = world[o, X]
     oy = world[o, Y]
+    ovx = world[o, VX]
+    ovy = world[o, VY]
+    obody = mem[o, M_BODY]
+    mm = motion(prm)
     smax = prm[P_PSPEED]
     cycles = 0
     to_obj = 100
@@ -535,14 +547,16 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
         cycles += 1
         prev_x, prev_y = qx, qy
         row = ball_row(mode, cycles)
-        if cache[row, CACHE_OK] == 0.0:
-            fill_ball_row(world, mem, me, cycles, prm, cache)
         qx = cache[row, 0]
         qy = cache[row, 1]
         if dist(qx, qy, ox, oy) / smax < cycles + 1:
             v = cache[row + 1, o] if o == me else cache[row, CACHE_OTHER + o]
             if v < 0.0:
-                v = fill_cycles(world, mem, o, me, row, qx, qy, prm, cache)
+                v = float(cycles_to_point_of(ox, oy, ovx, ovy, obody, qx, qy, o == me, mm))
+                if o == me:
+                    cache[row + 1, o] = v
+                else:
+                    cache[row, CACHE_OTHER + o] = v
             to_obj = int(v)
     return to_obj
 
@@ -932,8 +946,6 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     by = 0.0
     while c <= 30 and c <= first + 20 and in_field(bx, by, half):
         row = ball_row(mode, c)
-        if cache[row, CACHE_OK] == 0.0:
-            fill_ball_row(world, mem, i, c, prm, cache)
         tx = cache[row, 0]
         ty = cache[row, 1]
         if c == 0:
@@ -1631,8 +1643,9 @@ def released_commands(world: np.ndarray, counters: np.ndarray, n_keepers: int, p
     space."""
     if counters[C_CYCLE] == 0:
         start_memory(world, mem)
+        ball_factors(prm, cache)
     observe(world, mem)
-    clear_cache(cache)
+    fill_predictions(world, mem, cache)
     t = int(counters[C_CYCLE])
     keepers_act(world, acc, mem, n_keepers, holder, target, prm, rng, half, t, grid_x, grid_y, cache)
     takers_act(world, acc, mem, n_keepers, prm, rng, half, t, cache)
