@@ -874,9 +874,11 @@ def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp
 
 
 @_jit
-def reach_bounds(u: float, mm: Motion) -> np.ndarray:
-    """``r[k]``: a bound on the distance k simulated cycles (k = 0..31) can move a player whose velocity
-    now has length ``u``; r[c] - r[k] bounds cycles k+1..c of the same approach.
+def reach_bounds(u: float, mm: Motion, cache: np.ndarray) -> None:
+    """``r[k]`` = cache[2 k + 1, -1] (the spare last column of the mode-0 self rows, k = 0..31): a bound
+    on the distance k simulated cycles can move a player whose velocity now has length ``u``; r[c] - r[k]
+    bounds cycles k+1..c of the same approach. (In the cache rather than a new array: an allocation per
+    intercept cost more than the bound saved in short approaches.)
 
     Why: a simulated cycle (move_step) either turns, moving the player by its velocity, or dashes with
     |power| <= max(max_power, 100), adding at most a = that * dash_power_rate to the velocity, whose length
@@ -889,15 +891,14 @@ def reach_bounds(u: float, mm: Motion) -> np.ndarray:
     a = max(mm[MM_MAXPOWER], -MIN_POWER) * mm[MM_DASH_RATE]
     smax = mm[MM_SPEED]
     decay = mm[MM_DECAY]
-    r = np.empty(N_PRED)
+    col = cache.shape[1] - 1
     total = 0.0
-    r[0] = 0.0
+    cache[1, col] = 0.0
     for k in range(1, N_PRED):
         m = max(u, min(smax, u + a))
         total += m
-        r[k] = total
+        cache[2 * k + 1, col] = total
         u = decay * m
-    return r
 
 
 @_jit
@@ -926,7 +927,8 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     obody = mem[i, M_BODY]
     nb_ = world.shape[0] - 1
     mm = motion(prm)
-    reach = reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm)
+    reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm, cache)
+    r_col = cache.shape[1] - 1
     mode = ball_mode(mem, i, 3)
     cos_body = math.cos(obody * RAD)
     sin_body = math.sin(obody * RAD)
@@ -970,8 +972,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
             continue
         px, py, vx, vy, ang, cb, sb = ox, oy, ovx, ovy, obody, cos_body, sin_body
         far = False
+        reach_c = cache[2 * c + 1, r_col]
         for k in range(c):
-            if dist(px, py, bx, by) > (reach[c] - reach[k]) * (1.0 + 1e-9) + kd + 1e-9:
+            if dist(px, py, bx, by) > (reach_c - cache[2 * k + 1, r_col]) * (1.0 + 1e-9) + kd + 1e-9:
                 # out of reach in the cycles left (see reach_bounds): the approach ends beyond kd,
                 # which changes nothing
                 far = True
@@ -1000,7 +1003,12 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         c += 1
     # keep the point near the previous intercept unless the first reachable one is much earlier
     min_cycles = old if not min_cycles > old + 2 and old != -1000 else first
-    bx, by = predict_ball(world, mem, i, float(min_cycles), prm)
+    if min_cycles < N_PRED:
+        row = ball_row(mode, min_cycles)
+        bx = cache[row, 0]
+        by = cache[row, 1]
+    else:
+        bx, by = predict_ball(world, mem, i, float(min_cycles), prm)
     mem[i, M_OIX] = bx
     mem[i, M_OIY] = by
     qx, qy = drifted[min(min_cycles, 4)]
@@ -1475,7 +1483,13 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
             continue
         mem[i, M_TURNS] = 0.0
         cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
-        fx, fy = predict_ball(world, mem, i, float(cycles), prm)
+        if cycles < N_PRED:
+            # the cache row holds predict_ball(i, cycles) (i's mode now: the same velocity)
+            row = ball_row(ball_mode(mem, i, 3), cycles)
+            fx = cache[row, 0]
+            fy = cache[row, 1]
+        else:
+            fx, fy = predict_ball(world, mem, i, float(cycles), prm)
         if mem[i, M_DONE] == 0.0:
             get_open(world, acc, mem, i, n_keepers, fx, fy, prm, grid_x, grid_y, cache)
 
