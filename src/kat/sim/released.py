@@ -102,7 +102,7 @@ CACHE_ROWS = 2 * N_MODES * N_PRED
 # After them, GetOpen's inverse distances of this cycle: row CACHE_ROWS + j, column g holds
 # 1 / dist(player j, grid point g) (0 where they coincide), filled for all players and grid points
 # when the cycle's first GetOpen needs them (the same values for every keeper; column 0 of row
-# CACHE_ROWS is -1 until then). Row CACHE_ROWS + n is spare.
+# CACHE_ROWS is -1 until then). Row CACHE_ROWS + n: their column sums over all players (see get_open).
 CACHE_G = 2
 CACHE_OTHER = 3
 
@@ -1069,16 +1069,21 @@ def inverse_distances(world: np.ndarray, grid_x: np.ndarray, grid_y: np.ndarray,
     """out[j, g] = 1 / dist(player j, grid point g), 0 where they coincide: the congestion terms of
     GetOpen. One branch-free pass over all pairs (the numpy error model drops the division's zero test,
     the coincident case is a select), so the compiler can vectorise it; sqrt and division are correctly
-    rounded in every lane, the same values as one pair at a time."""
-    for j in range(out.shape[0]):
+    rounded in every lane, the same values as one pair at a time. Row ``n`` (the last) gets each grid
+    point's sum over all n players, in player order."""
+    n = out.shape[0] - 1
+    for g in range(grid_x.shape[0]):
+        out[n, g] = 0.0
+    for j in range(n):
         wx = world[j, X]
         wy = world[j, Y]
         for g in range(grid_x.shape[0]):
             dx = wx - grid_x[g]
             dy = wy - grid_y[g]
-            v = 1.0 / math.sqrt(dx * dx + dy * dy)
             # a coincident player adds 0.0, which leaves the (non-negative) sum as it is
-            out[j, g] = 0.0 if dx == 0.0 and dy == 0.0 else v
+            v = 0.0 if dx == 0.0 and dy == 0.0 else 1.0 / math.sqrt(dx * dx + dy * dy)
+            out[j, g] = v
+            out[n, g] += v
 
 
 @_njit
@@ -1089,13 +1094,21 @@ def get_open(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keep
     n = world.shape[0] - 1
     ratio = prm[P_CONE]
     if cache[CACHE_ROWS, 0] < 0.0:
-        inverse_distances(world, grid_x, grid_y, cache[CACHE_ROWS:CACHE_ROWS + n])
+        inverse_distances(world, grid_x, grid_y, cache[CACHE_ROWS:CACHE_ROWS + n + 1])
     best = 1000.0
     tx = 0.0
     ty = 0.0
     for g in range(grid_x.shape[0]):
         gx = grid_x[g]
         gy = grid_y[g]
+        total = cache[CACHE_ROWS + n, g]
+        if total - cache[CACHE_ROWS + i, g] - 1e-12 * total >= best:
+            # A lower bound of the sum below, which then cannot be < best. The terms v_j are >= 0; the
+            # sum over m <= n terms rounded one addition at a time lies within a factor (1 +- u)^(m-1)
+            # (u = 2^-53) of the exact one, so cong >= (total / (1 + u)^(n-1) - v_i)(1 - u)^(n-2)
+            # >= total - v_i - 2 n u total; the margin 1e-12 total (n < 1000) also covers the three
+            # roundings of this test.
+            continue
         cong = 0.0
         for j in range(n):
             if j != i:
