@@ -235,6 +235,20 @@ def cmd_imitate(args) -> None:
           f"{prof.pass_share[0]:.3f}", flush=True)
 
 
+def _imitation_states(args):
+    """(sim, task, training states, test states) of the hand-coded policy for the imitation experiments:
+    ``args.train_episodes`` episodes from 0, ``args.test_episodes`` others from 5000."""
+    from kat.ne.imitation import decision_states
+
+    sim = REGIMES[args.regime]()
+    task = Task.parse(args.task)
+    train = decision_states(task, sim, args.seed, args.train_episodes, 0)
+    test = decision_states(task, sim, args.seed, args.test_episodes, 5000)
+    print(f"{args.regime} {task.name}: {len(train.action)} / {len(test.action)} decision states; always hold "
+          f"agrees on {(train.action == 0).mean():.3f} / {(test.action == 0).mean():.3f}", flush=True)
+    return sim, task, train, test
+
+
 def cmd_supervised(args) -> None:
     """Evolve controllers with the run's own genome, mutation and speciation settings on a smooth
     objective, the share of hand-coded decision states at which they take the hand-coded action, and
@@ -243,15 +257,9 @@ def cmd_supervised(args) -> None:
     import neat
 
     from kat.ne.diagnostics import policy_actions
-    from kat.ne.imitation import decision_states
     from kat.policies.baselines import HandCoded
 
-    sim = REGIMES[args.regime]()
-    task = Task.parse(args.task)
-    train = decision_states(task, sim, args.seed, args.train_episodes, 0)
-    test = decision_states(task, sim, args.seed, args.test_episodes, 5000)
-    print(f"{args.regime} {task.name}: {len(train.action)} / {len(test.action)} decision states; always hold "
-          f"agrees on {(train.action == 0).mean():.3f} / {(test.action == 0).mean():.3f}", flush=True)
+    sim, task, train, test = _imitation_states(args)
     hand = action_profile([HandCoded()], task, sim, args.episodes, args.seed, 10**6)
     settings = _settings(args)
     for method in args.methods:
@@ -287,16 +295,11 @@ def cmd_fit_cppn(args) -> None:
     by gradient, build their substrates through kat's CPPN path and play them: which substrates the
     thesis's CPPN functions can express at a size evolution reaches."""
     from kat.ne.diagnostics import policy_actions
-    from kat.ne.imitation import cppn_genome, decision_states, fit_cppn
+    from kat.ne.imitation import cppn_genome, fit_cppn
     from kat.policies.baselines import HandCoded
     from kat.policies.substrate import build_substrate
 
-    sim = REGIMES[args.regime]()
-    task = Task.parse(args.task)
-    train = decision_states(task, sim, args.seed, args.train_episodes, 0)
-    test = decision_states(task, sim, args.seed, args.test_episodes, 5000)
-    print(f"{args.regime} {task.name}: {len(train.action)} / {len(test.action)} decision states; always hold "
-          f"agrees on {(test.action == 0).mean():.3f} of the test states", flush=True)
+    sim, task, train, test = _imitation_states(args)
     settings = NESettings()
     config = make_config(settings, genome_config_section("hyperneat", settings, task))
     for hidden in args.hidden:
