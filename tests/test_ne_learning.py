@@ -243,8 +243,42 @@ def test_supervised_and_fit_cppn_diagnostics_run(capsys):
 
     main(["supervised", "--regime", "study", "--methods", "hyperneat", "neat", "--pop", "6", "--generations",
           "2", "--train-episodes", "2", "--test-episodes", "1", "--episodes", "3"])
+    main(["supervised", "--regime", "study", "--methods", "hyperneat", "--pop", "6", "--generations", "2",
+          "--train-episodes", "2", "--test-episodes", "1", "--episodes", "3", "--init-hidden", "2"])
     main(["fit-cppn", "--hidden", "2", "--restarts", "1", "--max-iter", "5", "--train-episodes", "2",
           "--test-episodes", "1", "--episodes", "3", "--play-tasks", "4v3"])
     out = capsys.readouterr().out
     assert "hyperneat best" in out and "neat best" in out and "2 Gaussian nodes, restart 0" in out
     assert "the same CPPN in 4v3" in out and "hand-coded on the same episodes of 4v3" in out
+
+
+def test_seed_structure_gives_every_genome_the_fitted_structure_with_shared_innovations():
+    """seed_structure: a population whose CPPNs are fit_cppn's structure; with theta and no noise each
+    paints exactly cppn_genome's substrate; the genes are homologous (same keys, same innovations);
+    without theta the weights are per-genome draws."""
+    import neat
+
+    from kat.ne.imitation import cppn_genome, seed_structure
+    from kat.policies.substrate import build_substrate
+
+    hidden = 3
+    theta = np.random.default_rng(5).uniform(-2.0, 2.0, 6 * hidden + 6)
+    config = make_config(SMALL, genome_config_section("hyperneat", SMALL, Task.parse("3v2")),
+                         mutation_scheme("hyperneat", SMALL))
+    gc = config.genome_config
+    population = neat.Population(config, seed=1)
+    seed_structure(population, hidden, np.random.default_rng(0), theta)
+    genomes = list(population.population.values())
+    assert all(len(g.nodes) == 2 + hidden and len(g.connections) == 5 * hidden + 4 for g in genomes)
+    innovations = [sorted((k, c.innovation) for k, c in g.connections.items()) for g in genomes]
+    assert all(i == innovations[0] for i in innovations)
+    want = build_substrate(cppn_genome(theta, hidden, gc), gc).floats
+    assert np.array_equal(build_substrate(genomes[0], gc).floats, want)
+    assert len(population.species.species) == 1  # identical genomes: one species
+
+    drawn = neat.Population(config, seed=1)
+    seed_structure(drawn, hidden, np.random.default_rng(0))
+    first = [[c.weight for c in g.connections.values()] for g in list(drawn.population.values())[:2]]
+    assert first[0] != first[1]
+    with pytest.raises(ValueError, match="parameters"):
+        seed_structure(neat.Population(config, seed=1), hidden, np.random.default_rng(0), theta[:5])

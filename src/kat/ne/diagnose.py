@@ -267,7 +267,13 @@ def cmd_supervised(args) -> None:
                              mutation_scheme(method, settings))
         to_policy = controller(method, settings, task, config.genome_config)
         population = neat.Population(config, seed=args.seed)
-        if method == "hyperneat" and settings.cppn_leo_seed:
+        if method == "hyperneat" and args.init_hidden:
+            from kat.ne.imitation import seed_structure
+
+            theta = np.load(args.init_theta) if args.init_theta else None
+            seed_structure(population, args.init_hidden, np.random.default_rng(args.seed), theta,
+                           args.init_sigma)
+        elif method == "hyperneat" and settings.cppn_leo_seed:
             from kat.policies.substrate import seed_population
 
             seed_population(population)
@@ -385,6 +391,11 @@ def main(argv: list[str] | None = None) -> int:
     sv.add_argument("--train-episodes", type=int, default=40)
     sv.add_argument("--test-episodes", type=int, default=20)
     sv.add_argument("--episodes", type=int, default=200, help="episodes to measure hold time")
+    sv.add_argument("--init-hidden", type=int, default=0,
+                    help="HyperNEAT: start every CPPN with this many Gaussian nodes (fit-cppn's structure) "
+                         "instead of the LEO seed")
+    sv.add_argument("--init-theta", default=None, help="... with the weights of this fit-cppn --save file")
+    sv.add_argument("--init-sigma", type=float, default=0.0, help="... plus N(0, sigma) noise per weight")
     sv.set_defaults(func=cmd_supervised)
 
     fc = sub.add_parser("fit-cppn", help="fit small CPPNs to the hand-coded decisions by gradient, then play")

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kat.policies.baselines import handcoded_action
-from kat.policies.substrate import BEV_SIDE, N_CELLS, substrate_policy
+from kat.policies.substrate import BEV_SIDE, LEO_OUTPUT, N_CELLS, WEIGHT_OUTPUT, substrate_policy
 from kat.policies.table import Policy
 from kat.sim.batch import trace_episode
 from kat.sim.observe import _prepare, bev_into, keeper_cells_into, view13_from_orders
@@ -228,7 +228,6 @@ def cppn_genome(theta: np.ndarray, hidden: int, genome_config, key: int = 0):
     """The neat-python CPPN genome of :func:`fit_cppn`'s parameters: its hidden nodes ``thesis_gauss``,
     the weight output ``bipolar_sigmoid``, the LEO output a constant positive (every link expressed)."""
     from kat.ne.mutation import KatGenome
-    from kat.policies.substrate import LEO_OUTPUT, WEIGHT_OUTPUT
 
     u, c, a, lin, d = _unpack(theta, hidden)
     genome = KatGenome(key)
@@ -256,3 +255,49 @@ def cppn_genome(theta: np.ndarray, hidden: int, genome_config, key: int = 0):
         link(src, WEIGHT_OUTPUT, lin[i])
     return genome
 
+
+
+STRUCTURE_INNOVATION = "imitation_structure"  # the innovation tracker's mutation type for these links
+
+
+def seed_structure(population, hidden: int, rng: np.random.Generator, theta: np.ndarray | None = None,
+                   sigma: float = 0.0) -> None:
+    """Give every genome of a from-scratch CPPN population :func:`cppn_genome`'s structure (``hidden``
+    Gaussian nodes on the four coordinates, all feeding the weight output; LEO a constant, so every link
+    is expressed), then speciate it again: a diagnostic start for the CPPN search (docs/learning.md §9).
+
+    Weights and biases: ``theta`` (a :func:`fit_cppn` result) plus N(0, ``sigma``) noise, or, without
+    ``theta``, N(0, 1) draws (the genome's own initial distribution), clamped to [-5, 5]. Node keys and
+    innovation numbers are drawn once and shared (the structure is one historical innovation), so
+    crossover and the distance see homologous genes."""
+    config = population.config
+    gc = config.genome_config
+    if population.generation != 0:
+        raise ValueError("seed only a from-scratch population at generation 0")
+    n_params = 6 * hidden + 5
+    if theta is not None and len(theta) < n_params:
+        raise ValueError(f"theta has {len(theta)} parameters; {hidden} hidden nodes need {n_params}")
+    genomes = list(population.population.values())
+    used = dict.fromkeys(k for g in genomes for k in g.nodes)
+    keys = []
+    for _ in range(hidden):
+        keys.append(gc.get_new_node_key(used))
+        used[keys[-1]] = None
+    tracker = gc.innovation_tracker
+    for genome in genomes:
+        params = (np.asarray(theta[:n_params], float) + sigma * rng.standard_normal(n_params)
+                  if theta is not None else rng.standard_normal(n_params))
+        template = cppn_genome(np.append(np.clip(params, gc.weight_min_value, gc.weight_max_value), 0.0),
+                               hidden, gc, key=genome.key)
+        remap = {LEO_OUTPUT + 1 + h: keys[h] for h in range(hidden)}
+        genome.nodes = {}
+        for key, node in template.nodes.items():
+            node.key = remap.get(key, key)
+            genome.nodes[node.key] = node
+        genome.connections = {}
+        for (src, dst), cg in template.connections.items():
+            src, dst = remap.get(src, src), remap.get(dst, dst)
+            genome.add_connection(gc, src, dst, cg.weight, True,
+                                  innovation=tracker.get_innovation_number(src, dst, STRUCTURE_INNOVATION))
+    population.species = config.species_set_type(config.species_set_config, population.reporters)
+    population.species.speciate(config, population.population, population.generation)
