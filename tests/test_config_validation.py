@@ -37,7 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "config" / "tiny.yaml"
 SCHEMA_PATH = ROOT / SCHEMA_FILE
 SCHEMA = yaml.safe_load(SCHEMA_PATH.read_text())
-SHIPPED = [ROOT / "config" / "config.yaml", ROOT / "config" / "thesis.yaml", TINY]
+SHIPPED = [ROOT / "config" / f"{name}.yaml" for name in ("config", "thesis", "levels", "evidence")] + [TINY]
 DELETE = object()
 
 
