@@ -49,7 +49,10 @@ from kat.sim.physics import disc_noise, disc_point
 from kat.sim.state import BX, BY, C_CYCLE, VX, VY, X, Y
 
 _jit = nb.njit(cache=True, nogil=True, inline="always")
-_njit = nb.njit(cache=True, nogil=True)
+# Without NRT: none of these functions allocates or returns an array (their caller in kat.sim.episode
+# owns every array and outlives the call), so the reference counts numba would update on every call
+# that passes arrays (a quarter of the time by perf in round 3) are not needed.
+_njit = nb.njit(cache=True, nogil=True, _nrt=False)
 
 # columns of a player's row of ``mem``
 M_CHG = 0  # trajectoryChanges
@@ -65,7 +68,9 @@ M_TURNED = 9  # a turn is pending: new body direction in M_NBX, M_NBY
 M_NBX = 10
 M_NBY = 11
 M_BODY = 12  # body direction this cycle, degrees
-N_MEM = 13
+M_COS = 13  # cos and sin of M_BODY (in radians), as every use computes them
+M_SIN = 14
+N_MEM = 15
 # the shared row n of ``mem``: ring of the last 5 ball positions, its length, the previous ball velocity
 R_COUNT = 0
 R_X = 1  # 1..5
@@ -92,10 +97,9 @@ SELF_PREDICTION_CAP = 200  # bound on predictNrCyclesToPoint's self loop (the C#
 # which velocity ball_velocity_for picks (its mode) and c, and cycles_to_point(o, me, point) only on o,
 # the point and whether o == me. Row 2 (mode * N_PRED + c): ball x, y, (for mode 0: the factor g(c) of
 # predict_ball, set at the episode's start), then the cycles of player o predicted by another player
-# (column CACHE_OTHER + o, -1 not computed yet); the next row: by itself (column o). All ball positions
-# are filled at the start of each cycle (fill_predictions), so the loops that read them call no function:
-# an array passed to a function inside a loop costs reference-count updates at every iteration, even
-# when the function is inlined.
+# (column CACHE_OTHER + o, -1 not computed yet); the next row: by itself (column o). Mode 0's ball
+# positions are filled at the start of each cycle (fill_predictions), modes 1 and 2 when a player first
+# reads them (need_mode, before the loops), so the loops that read them call no function.
 N_PRED = 32  # c = 0..31, the counts fastest_in_set and cycles_to_ball reach
 N_MODES = 3
 CACHE_ROWS = 2 * N_MODES * N_PRED
@@ -194,43 +198,62 @@ def ball_factors(prm: np.ndarray, cache: np.ndarray) -> None:
 
 
 @_njit
-def fill_predictions(world: np.ndarray, mem: np.ndarray, cache: np.ndarray) -> None:
-    """This cycle's cache: predict_ball(me, c) for every mode and c < N_PRED (the velocity
-    ball_velocity_for picks in that mode, times g(c), added to the ball's position: the same operations),
-    no cycles computed yet, GetOpen's inverse distances not filled. Mode 1's rows only when the ring
-    holds two positions (ball_mode picks mode 1 only then); c < 3 only for mode 0 (see ball_row)."""
+def fill_mode(world: np.ndarray, mem: np.ndarray, cache: np.ndarray, mode: int) -> None:
+    """The cache rows of ``mode`` (see ball_row): predict_ball(me, c) for c < N_PRED (the velocity
+    ball_velocity_for picks in that mode, times g(c), added to the ball's position: the same
+    operations), no cycles computed yet."""
     n = world.shape[0] - 1
-    bx = world[n, X]
-    by = world[n, Y]
-    count = int(mem[n, R_COUNT])
-    for mode in range(N_MODES):
-        if mode == 0:
-            vx = world[n, VX]
-            vy = world[n, VY]
-        elif mode == 1:
-            if count <= 1:
-                continue
-            vx = (mem[n, R_X + count - 1] - mem[n, R_X]) / (count - 1)
-            vy = (mem[n, R_Y + count - 1] - mem[n, R_Y]) / (count - 1)
-        else:
-            vx = 0.0
-            vy = 0.0
-        for c in range(0 if mode == 0 else 3, N_PRED):
-            row = 2 * (mode * N_PRED + c)
-            g = cache[2 * c, CACHE_G]
-            cache[row, 0] = bx + vx * g
-            cache[row, 1] = by + vy * g
-            for o in range(n):
-                cache[row, CACHE_OTHER + o] = -1.0
-                cache[row + 1, o] = -1.0
+    if mode == 0:
+        vx = world[n, VX]
+        vy = world[n, VY]
+    elif mode == 1:
+        count = int(mem[n, R_COUNT])
+        vx = (mem[n, R_X + count - 1] - mem[n, R_X]) / (count - 1)
+        vy = (mem[n, R_Y + count - 1] - mem[n, R_Y]) / (count - 1)
+    else:
+        vx = 0.0
+        vy = 0.0
+    for c in range(0 if mode == 0 else 3, 4 if mode == 2 else N_PRED):
+        row = 2 * (mode * N_PRED + c)
+        g = cache[2 * c, CACHE_G]
+        cache[row, 0] = world[n, X] + vx * g
+        cache[row, 1] = world[n, Y] + vy * g
+        for o in range(n):
+            cache[row, CACHE_OTHER + o] = -1.0
+            cache[row + 1, o] = -1.0
+    if mode != 0:
+        cache[2 * mode * N_PRED, 0] = 1.0
+
+
+@_njit
+def fill_predictions(world: np.ndarray, mem: np.ndarray, cache: np.ndarray) -> None:
+    """This cycle's cache: mode 0's rows filled, modes 1 and 2 marked empty (filled by need_mode when a
+    player first reads them: most cycles nobody does), GetOpen's inverse distances not filled."""
+    fill_mode(world, mem, cache, 0)
+    cache[2 * N_PRED, 0] = 0.0
+    cache[4 * N_PRED, 0] = 0.0
     cache[CACHE_ROWS, 0] = -1.0
+
+
+@_jit
+def need_mode(world: np.ndarray, mem: np.ndarray, cache: np.ndarray, mode: int) -> None:
+    """Fill ``mode``'s rows if this cycle has not yet (the world does not change while the players
+    choose their commands, so filling late gives the same values). Its flag is column 0 of the mode's
+    row for c = 0, which ball_row never returns."""
+    if mode != 0 and cache[2 * mode * N_PRED, 0] == 0.0:
+        fill_mode(world, mem, cache, mode)
 
 
 @_jit
 def ball_row(mode: int, c: int) -> int:
     """The cache row of predict_ball(me, c) for a player whose mode for c >= 3 is ``mode`` =
-    ball_mode(mem, me, 3) (c < 3 always extrapolates the current velocity)."""
-    return 2 * ((0 if c < 3 else mode) * N_PRED + c)
+    ball_mode(mem, me, 3) (c < 3 always extrapolates the current velocity). Mode 2 (no velocity)
+    predicts the same point for every c >= 3, so they share one row: the cycles to it too."""
+    if c < 3:
+        return 2 * c
+    if mode == 2:
+        return 2 * (2 * N_PRED + 3)
+    return 2 * (mode * N_PRED + c)
 
 
 # --- the players' model of their own motion ----------------------------------------------------------
@@ -404,11 +427,10 @@ def move_step(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, t
 
 @_njit
 def command_to_move(o_x: float, o_y: float, o_vx: float, o_vy: float, o_body: float, tx: float, ty: float,
-                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float,
+                    cycles: int, px: float, py: float, vx: float, vy: float, ang: float, c: float, s: float,
                     mm: Motion) -> tuple[int, float]:
-    """predictCommandToMoveToPos: turn when needed (predictCommandTurnTowards), else dash."""
-    c = math.cos(ang * RAD)
-    s = math.sin(ang * RAD)
+    """predictCommandToMoveToPos: turn when needed (predictCommandTurnTowards), else dash; ``c``, ``s``
+    are cos and sin of the body angle ``ang`` (degrees)."""
     kind, value = turn_towards_cs(o_x, o_y, o_vx, o_vy, o_body, tx, ty, cycles, px, py, vx, vy, ang, c, s,
                                   mm)
     if kind != K_ILLEGAL:
@@ -439,33 +461,35 @@ def cycles_for_distance(d: float, speed: float, mm: Motion) -> int:
 
 
 @_njit
-def cycles_to_point_of(ox: float, oy: float, ovx: float, ovy: float, obody: float, tx: float, ty: float,
-                       exact: bool, mm: Motion) -> int:
+def cycles_to_point_of(ox: float, oy: float, ovx: float, ovy: float, obody: float, ocos: float, osin: float,
+                       tx: float, ty: float, exact: bool, mm: Motion) -> int:
     """predictNrCyclesToPoint of a player at (ox, oy) with velocity (ovx, ovy) and body ``obody``
-    (degrees): exactly (``exact``: as it predicts itself), else by cycles_for_distance after the turns
-    (as another player predicts it). Scalars only, so a loop can call it without reference counts."""
+    (degrees; ``ocos``, ``osin`` its cosine and sine): exactly (``exact``: as it predicts itself), else
+    by cycles_for_distance after the turns (as another player predicts it)."""
     kd = mm[MM_KD]
     if dist(tx, ty, ox, oy) < kd:
         return 0
-    ang_des = theta_deg(tx - ox, ty - oy)
     ang = obody
+    c = ocos
+    s = osin
     px, py, vx, vy = ox, oy, ovx, ovy
     cycles = 0
-    kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, mm)
-    a = norm_deg(ang - ang_des)
-    while kind == K_TURN and abs(a) > 20.0:
-        cycles += 1
-        px, py, vx, vy, ang = after_command(kind, value, px, py, vx, vy, ang, mm)
-        if dist(tx, ty, px, py) < kd:
-            return cycles
-        kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, mm)
-        a = norm_deg(ang - ang_des)
+    kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, c, s, mm)
+    if kind == K_TURN:
+        # the desired direction matters only to a turn (an atan2 saved for every dash)
+        ang_des = theta_deg(tx - ox, ty - oy)
+        while kind == K_TURN and abs(norm_deg(ang - ang_des)) > 20.0:
+            cycles += 1
+            px, py, vx, vy, ang = after_turn(value, px, py, vx, vy, ang, mm)
+            if dist(tx, ty, px, py) < kd:
+                return cycles
+            c = math.cos(ang * RAD)
+            s = math.sin(ang * RAD)
+            kind, value = command_to_move(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, c, s, mm)
     if not exact:
-        along = vx * math.cos(ang * RAD) + vy * math.sin(ang * RAD)
+        along = vx * c + vy * s
         return cycles + cycles_for_distance(dist(px, py, tx, ty), along, mm)
     guard = 0
-    c = math.cos(ang * RAD)
-    s = math.sin(ang * RAD)
     while dist(px, py, tx, ty) > kd and guard < SELF_PREDICTION_CAP:
         px, py, vx, vy, ang, c, s = move_step(ox, oy, ovx, ovy, obody, tx, ty, 1, px, py, vx, vy, ang, c, s,
                                               mm)
@@ -479,8 +503,8 @@ def cycles_to_point(world: np.ndarray, mem: np.ndarray, o: int, me: int, tx: flo
                     prm: np.ndarray) -> int:
     """predictNrCyclesToPoint of player ``o`` as player ``me`` predicts it (exactly for itself, by
     cycles_for_distance after the turns for others)."""
-    return cycles_to_point_of(world[o, X], world[o, Y], world[o, VX], world[o, VY], mem[o, M_BODY], tx, ty,
-                              o == me, motion(prm))
+    return cycles_to_point_of(world[o, X], world[o, Y], world[o, VX], world[o, VY], mem[o, M_BODY],
+                              mem[o, M_COS], mem[o, M_SIN], tx, ty, o == me, motion(prm))
 
 
 @_njit
@@ -490,6 +514,7 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
     or -1; the cycle count reached)."""
     smax = prm[P_PSPEED]
     mode = ball_mode(mem, me, 3)
+    need_mode(world, mem, cache, mode)
     mm = motion(prm)
     min_cycles = 100
     fastest = -1
@@ -506,7 +531,8 @@ def fastest_in_set(world: np.ndarray, mem: np.ndarray, me: int, lo: int, hi: int
                 v = cache[row + 1, p] if p == me else cache[row, CACHE_OTHER + p]
                 if v < 0.0:
                     v = float(cycles_to_point_of(world[p, X], world[p, Y], world[p, VX], world[p, VY],
-                                                 mem[p, M_BODY], bx, by, p == me, mm))
+                                                 mem[p, M_BODY], mem[p, M_COS], mem[p, M_SIN], bx, by,
+                                                 p == me, mm))
                     if p == me:
                         cache[row + 1, p] = v
                     else:
@@ -532,11 +558,14 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
     if math.sqrt(bvx * bvx + bvy * bvy) < 0.01 or mem[me, M_CHG] > 1:
         return cycles_to_point(world, mem, o, me, bx0, by0, prm)
     mode = ball_mode(mem, me, 3)
+    need_mode(world, mem, cache, mode)
     ox = world[o, X]
     oy = world[o, Y]
     ovx = world[o, VX]
     ovy = world[o, VY]
     obody = mem[o, M_BODY]
+    ocos = mem[o, M_COS]
+    osin = mem[o, M_SIN]
     mm = motion(prm)
     smax = prm[P_PSPEED]
     cycles = 0
@@ -552,7 +581,7 @@ def cycles_to_ball(world: np.ndarray, mem: np.ndarray, me: int, o: int, prm: np.
         if dist(qx, qy, ox, oy) / smax < cycles + 1:
             v = cache[row + 1, o] if o == me else cache[row, CACHE_OTHER + o]
             if v < 0.0:
-                v = float(cycles_to_point_of(ox, oy, ovx, ovy, obody, qx, qy, o == me, mm))
+                v = float(cycles_to_point_of(ox, oy, ovx, ovy, obody, ocos, osin, qx, qy, o == me, mm))
                 if o == me:
                     cache[row + 1, o] = v
                 else:
@@ -769,6 +798,16 @@ def circle_line(px: float, py: float, ang: float, cx: float, cy: float,
     return 2, x1, da * x1 + db, x2, da * x2 + db
 
 
+@_jit
+def opponents(i: int, n_keepers: int, n: int) -> tuple[int, int]:
+    """The players opposing player ``i``: the takers for a keeper, the keepers for a taker. (Computed
+    here rather than passed by the callers: a constant 0 passed by the takers' calls would make numba
+    compile a second copy of each function for it.)"""
+    if i < n_keepers:
+        return n_keepers, n
+    return 0, n_keepers
+
+
 @_njit
 def intercept_close(world: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp_hi: int,
                     prm: np.ndarray) -> tuple[int, float]:
@@ -930,8 +969,9 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
     reach_bounds(math.sqrt(ovx * ovx + ovy * ovy), mm, cache)
     r_col = cache.shape[1] - 1
     mode = ball_mode(mem, i, 3)
-    cos_body = math.cos(obody * RAD)
-    sin_body = math.sin(obody * RAD)
+    need_mode(world, mem, cache, mode)
+    cos_body = mem[i, M_COS]
+    sin_body = mem[i, M_SIN]
     # agent_pos after 0..4 cycles (drift one cycle at a time is the same sequence of operations)
     x1, y1, vx1, vy1 = drift(ox, oy, ovx, ovy, 1, 0.0, 0.0, mm)
     x2, y2, vx2, vy2 = drift(x1, y1, vx1, vy1, 1, 0.0, 0.0, mm)
@@ -1016,15 +1056,17 @@ def command_to_intercept(world: np.ndarray, mem: np.ndarray, i: int, close_kind:
         return close_kind, close_val
     if dist(qx, qy, bx, by) < 0.5:
         return K_ILLEGAL, 0.0
-    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, mm)
+    return command_to_move(ox, oy, ovx, ovy, obody, bx, by, min_cycles, ox, oy, ovx, ovy, obody, cos_body,
+                           sin_body, mm)
 
 
 @_njit
-def intercept(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp_hi: int,
+def intercept(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keepers: int,
               t: int, half: float, prm: np.ndarray, cache: np.ndarray) -> None:
     """intercept(): interceptClose, else the simulated interception; after two turns in a row, go to
     the ball's previous position instead."""
     nb_ = world.shape[0] - 1
+    opp_lo, opp_hi = opponents(i, n_keepers, nb_)
     c_kind, c_val = intercept_close(world, mem, i, opp_lo, opp_hi, prm)
     kind, value = command_to_intercept(world, mem, i, c_kind, c_val, t, half, prm, cache)
     if kind == K_ILLEGAL:
@@ -1222,12 +1264,13 @@ def kick_close_to_body(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: i
 
 
 @_njit
-def hold_ball(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, opp_lo: int, opp_hi: int,
+def hold_ball(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, i: int, n_keepers: int,
               ratio: float, toward_x: float, prm: np.ndarray, rng: np.ndarray) -> None:
     """holdBall(ratio): with an opponent within 5 m of the ball, keep the ball 45 degrees off the line
     from it (to the side its body turns away from); when the ball already lies at the hold spot, turn
     towards the far goal if the ball stays kickable; else kickBallCloseToBody."""
     nb_ = world.shape[0] - 1
+    opp_lo, opp_hi = opponents(i, n_keepers, nb_)
     kd = prm[P_KD]
     bx = world[nb_, X]
     by = world[nb_, Y]
@@ -1443,7 +1486,10 @@ def observe(world: np.ndarray, mem: np.ndarray) -> None:
     change of direction over 7 degrees between cycles) and the ring of ball positions."""
     n = world.shape[0] - 1
     for i in range(n):
-        mem[i, M_BODY] = math.atan2(world[i, BY], world[i, BX]) * DEG
+        body = math.atan2(world[i, BY], world[i, BX]) * DEG
+        mem[i, M_BODY] = body
+        mem[i, M_COS] = math.cos(body * RAD)
+        mem[i, M_SIN] = math.sin(body * RAD)
         mem[i, M_DONE] = 0.0
         mem[i, M_TURNED] = 0.0
     bvx = world[n, VX]
@@ -1489,16 +1535,18 @@ def keepers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: 
             if i == holder and action_target >= 0:
                 pass_to(world, acc, mem, i, action_target, n_keepers, n, prm, rng)
             else:
-                hold_ball(world, acc, mem, i, n_keepers, n, KEEPER_HOLD_RATIO, 52.5, prm, rng)
+                hold_ball(world, acc, mem, i, n_keepers, KEEPER_HOLD_RATIO, 52.5, prm, rng)
         fastest, _ = fastest_in_set(world, mem, i, 0, n_keepers, prm, cache)
         if fastest == i:
-            intercept(world, acc, mem, i, n_keepers, n, t, half, prm, cache)
+            intercept(world, acc, mem, i, n_keepers, t, half, prm, cache)
             continue
         mem[i, M_TURNS] = 0.0
         cycles = cycles_to_ball(world, mem, i, fastest, prm, cache) if fastest >= 0 else 31
         if cycles < N_PRED:
             # the cache row holds predict_ball(i, cycles) (i's mode now: the same velocity)
-            row = ball_row(ball_mode(mem, i, 3), cycles)
+            mode = ball_mode(mem, i, 3)
+            need_mode(world, mem, cache, mode)
+            row = ball_row(mode, cycles)
             fx = cache[row, 0]
             fy = cache[row, 1]
         else:
@@ -1536,7 +1584,7 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
             mem[j, M_CHG] = 0.0
             mem[j, M_SAME] = 2.0
             mem[j, M_TURNS] = 0.0
-            hold_ball(world, acc, mem, j, 0, n_keepers, TAKER_HOLD_RATIO, -52.5, prm, rng)
+            hold_ball(world, acc, mem, j, n_keepers, TAKER_HOLD_RATIO, -52.5, prm, rng)
             continue
         if n_takers > 2:
             rank = 0
@@ -1548,13 +1596,13 @@ def takers_act(world: np.ndarray, acc: np.ndarray, mem: np.ndarray, n_keepers: i
             if rank >= 2:
                 with_ball, _ = fastest_in_set(world, mem, j, 0, n_keepers, prm, cache)
                 if not mark_most_open(world, acc, mem, j, n_keepers, with_ball, prm):
-                    intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
+                    intercept(world, acc, mem, j, n_keepers, t, half, prm, cache)
                 continue
         if d_opp < d_team and closest != j and d_team < kd:
             qx, qy = predict_ball(world, mem, j, 1.0, prm)
             issue_turn(world, mem, j, turn_body_to_point(world, mem, j, qx, qy, 1, prm), prm)
             continue
-        intercept(world, acc, mem, j, 0, n_keepers, t, half, prm, cache)
+        intercept(world, acc, mem, j, n_keepers, t, half, prm, cache)
 
 
 @_njit
