@@ -31,10 +31,11 @@ def pytest_unconfigure(config: pytest.Config) -> None:
         shutil.rmtree(folder, ignore_errors=True)
 
 
-# The files that take longest on a cold numba cache, longest first (`pytest --durations=60`, serial, cold):
-# they start first, one per worker, so that the last file to finish is a short one. The tiny study
-# (test_workflow.py's module fixture) is its own group; the rest of that file is another.
-SLOWEST_FIRST = ("test_workflow.py@tiny_study", "test_progress.py", "test_analysis_degenerate.py",
+# The files that take longest on a cold numba cache (`pytest --durations=60`, serial, cold) start first,
+# so that the last to finish is a short one: first the two that compile the NE and the TD kernels in
+# process, one per worker, then the tiny study (test_workflow.py's module fixture, a group of its own),
+# whose Snakemake jobs would otherwise each compile the same kernels at once.
+SLOWEST_FIRST = ("test_analysis_degenerate.py", "test_progress.py", "test_workflow.py@tiny_study",
                  "test_gym_env.py", "test_workflow.py", "test_analysis_figures.py", "test_substrate.py",
                  "test_analysis_tables.py", "test_analysis_claims.py", "test_resume.py", "test_serve.py",
                  "test_equivalence.py", "test_reference.py", "test_td_learn.py", "test_ne_learning.py")

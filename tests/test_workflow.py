@@ -78,7 +78,8 @@ def test_thesis_config_plans_the_whole_study(tmp_path):
 @pytest.fixture(scope="module")
 def tiny_study(tmp_path_factory):
     work = tmp_path_factory.mktemp("tiny")
-    proc = snakemake(work, "--cores", "2", "all", config=TINY)
+    # a hang guard, not a speed limit: on a cold numba cache and a loaded machine its jobs compile for minutes
+    proc = snakemake(work, "--cores", "2", "all", config=TINY, timeout=2400)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return work
 
@@ -331,7 +332,7 @@ def test_a_killed_workflow_resumes_to_the_uninterrupted_results(tiny_study, tmp_
                 and p.suffix != ".log"]
     unlock = snakemake(work, "--unlock", config=TINY)
     assert unlock.returncode == 0, unlock.stderr[-2000:]
-    resumed = snakemake(work, "--cores", "2", "all", "--rerun-incomplete", config=TINY)
+    resumed = snakemake(work, "--cores", "2", "all", "--rerun-incomplete", config=TINY, timeout=2400)
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     ours, theirs = _artifacts(work / "results"), _artifacts(tiny_study / "results")
     assert sorted(ours) == sorted(theirs)
