@@ -6,9 +6,11 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 from pathlib import Path
@@ -63,11 +65,24 @@ def _env(folder: Path, **extra: str) -> dict:
     return env | extra
 
 
+def _short_folder() -> Path:
+    """A socket folder with a short path: a Unix socket's path is limited to 107 bytes, which pytest's
+    per-test folders under pytest-xdist (``.../popen-gw1/<test name>/``) can exceed."""
+    return Path(tempfile.mkdtemp(prefix="ks-"))
+
+
+@pytest.fixture
+def sockets():
+    folder = _short_folder()
+    yield folder
+    shutil.rmtree(folder, ignore_errors=True)
+
+
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     """A job server on a socket of its own; yields (its process, the clients' environment, its log)."""
-    base = tmp_path_factory.mktemp("serve")
-    env, log = _env(base / "s"), base / "serve.log"
+    base, sockets = tmp_path_factory.mktemp("serve"), _short_folder()
+    env, log = _env(sockets / "s"), base / "serve.log"
     with open(log, "w") as err:
         proc = subprocess.Popen([sys.executable, "-m", "kat.serve", "--verbose", "--idle-timeout", "600"],
                                 env=env, stdout=subprocess.PIPE, stderr=err, text=True,
@@ -78,6 +93,7 @@ def server(tmp_path_factory):
     proc.terminate()
     proc.wait(timeout=30)
     assert not Path(line.split()[1]).exists(), "the server left its socket behind"
+    shutil.rmtree(sockets, ignore_errors=True)
 
 
 def _script(tmp_path: Path, name: str, code: str) -> Path:
@@ -198,8 +214,8 @@ def test_killing_the_client_kills_its_job_before_it_writes(server, tmp_path):
     assert again.returncode == 0 and json.loads(again.stdout)["ppid"] == proc.pid  # still serving
 
 
-def test_a_launched_server_exits_with_its_parent(tmp_path):
-    env = _env(tmp_path / "s")
+def test_a_launched_server_exits_with_its_parent(tmp_path, sockets):
+    env = _env(sockets / "s")
     launcher = ("from kat.serve import launch; import sys; p = launch.start(sys.argv[1]); "
                 "print(p.pid, flush=True)")  # and exit: the server's parent is gone
     out = subprocess.run([sys.executable, "-c", launcher, str(tmp_path / "serve.log")], env=env,
@@ -210,10 +226,10 @@ def test_a_launched_server_exits_with_its_parent(tmp_path):
         time.sleep(0.05)
     assert not Path(f"/proc/{pid}").exists(), "the server outlived the process that started it"
     assert "the parent process exited" in (tmp_path / "serve.log").read_text()
-    assert not list((tmp_path / "s").glob("*.sock"))
+    assert not list((sockets / "s").glob("*.sock"))
 
 
-def test_the_workflow_gives_the_same_bytes_with_and_without_the_server(tmp_path):
+def test_the_workflow_gives_the_same_bytes_with_and_without_the_server(tmp_path, sockets):
     """Snakemake's own script jobs (NE, TD, baselines), served by the server its onstart starts, against
     the same jobs in-process (KAT_JOB_SERVER=0)."""
     tiny = ROOT / "tests" / "config" / "tiny.yaml"
@@ -227,7 +243,7 @@ def test_the_workflow_gives_the_same_bytes_with_and_without_the_server(tmp_path)
         cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work),
                "--configfile", str(tiny), "--cores", "1", *targets]
         proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600,
-                              env=_env(tmp_path / "s", **extra))
+                              env=_env(sockets / "s", **extra))
         assert proc.returncode == 0, proc.stderr[-3000:]
         results[name] = {k: v for k, v in _artifacts(work / "results").items()
                          if not k.startswith(("benchmarks/", "logs/"))}  # times, not results
@@ -236,7 +252,7 @@ def test_the_workflow_gives_the_same_bytes_with_and_without_the_server(tmp_path)
             assert not log.exists()
         else:  # the three jobs ran in forks of the server, and it stopped with the workflow
             assert len(re.findall(r"job \d+: exit status 0", log.read_text())) == 3, log.read_text()
-            assert not list((tmp_path / "s").glob("*.sock"))
+            assert not list((sockets / "s").glob("*.sock"))
     expected = {"baselines/task~3v2.parquet",
                 "runs/td/algorithm~sarsa/task~3v2/transfer~source/seed~00/weights.npy",
                 "runs/ne/method~hyperneat/variant~os/task~3v2/transfer~source/seed~00/population.pkl"}
