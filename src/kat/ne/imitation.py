@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kat.policies.baselines import handcoded_action
-from kat.policies.substrate import BEV_SIDE, LEO_OUTPUT, N_CELLS, WEIGHT_OUTPUT, substrate_policy
+from kat.policies.substrate import BEV_SIDE, LEO_OUTPUT, N_CELLS, WEIGHT_OUTPUT, respeciate, substrate_policy
 from kat.policies.table import Policy
 from kat.sim.batch import trace_episode
 from kat.sim.observe import _prepare, bev_into, keeper_cells_into, view13_from_orders
@@ -256,7 +256,6 @@ def cppn_genome(theta: np.ndarray, hidden: int, genome_config, key: int = 0):
     return genome
 
 
-
 STRUCTURE_INNOVATION = "imitation_structure"  # the innovation tracker's mutation type for these links
 
 
@@ -270,8 +269,7 @@ def seed_structure(population, hidden: int, rng: np.random.Generator, theta: np.
     ``theta``, N(0, 1) draws (the genome's own initial distribution), clamped to [-5, 5]. Node keys and
     innovation numbers are drawn once and shared (the structure is one historical innovation), so
     crossover and the distance see homologous genes."""
-    config = population.config
-    gc = config.genome_config
+    gc = population.config.genome_config
     if population.generation != 0:
         raise ValueError("seed only a from-scratch population at generation 0")
     n_params = 6 * hidden + 5
@@ -299,5 +297,4 @@ def seed_structure(population, hidden: int, rng: np.random.Generator, theta: np.
             src, dst = remap.get(src, src), remap.get(dst, dst)
             genome.add_connection(gc, src, dst, cg.weight, True,
                                   innovation=tracker.get_innovation_number(src, dst, STRUCTURE_INNOVATION))
-    population.species = config.species_set_type(config.species_set_config, population.reporters)
-    population.species.speciate(config, population.population, population.generation)
+    respeciate(population)

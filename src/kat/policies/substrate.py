@@ -359,9 +359,16 @@ def seed_population(population) -> dict:
     if population.generation != 0:
         raise ValueError("seed only a from-scratch population at generation 0")
     info = add_leo_seed(population.population.values(), config.genome_config)
+    respeciate(population)
+    return info
+
+
+def respeciate(population) -> None:
+    """Speciate a ``neat.Population`` again with a fresh species set, after its genomes were edited in
+    place (the constructor speciated the unedited genomes)."""
+    config = population.config
     population.species = config.species_set_type(config.species_set_config, population.reporters)
     population.species.speciate(config, population.population, population.generation)
-    return info
 
 
 def leo_seed_expressed(dx: np.ndarray | float, dy: np.ndarray | float) -> np.ndarray:
