@@ -259,3 +259,40 @@ def test_the_workflow_gives_the_same_bytes_with_and_without_the_server(tmp_path,
     assert expected <= set(results["served"])
     assert sorted(results["served"]) == sorted(results["alone"])
     assert [k for k in results["served"] if results["served"][k] != results["alone"][k]] == []
+
+
+# a job that calls one small cached kernel and says whether the server had it loaded when it forked
+CACHED_KERNEL = """
+from kat.serve.client import hand_off
+hand_off()
+import os
+from kat.policies import decide
+loaded = len(decide.needs_bev.overloads)
+decide.needs_bev(1)
+print(loaded, os.getppid())
+"""
+
+
+def test_the_server_loads_the_kernels_its_jobs_cached_on_a_cold_cache(tmp_path):
+    """On a cold numba cache the server starts with no kernels; what its first job compiles (and numba
+    caches), the server loads when the job ends, so the next job's fork has it already."""
+    sockets = _short_folder()
+    env = _env(sockets / "s", NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    log = tmp_path / "serve.log"
+    with open(log, "w") as err:
+        proc = subprocess.Popen([sys.executable, "-m", "kat.serve", "--verbose", "--idle-timeout", "120"],
+                                env=env, stdout=subprocess.PIPE, stderr=err, text=True,
+                                start_new_session=True)
+    try:
+        assert proc.stdout.readline().startswith("ready "), log.read_text()
+        script = _script(tmp_path, "cached.py", CACHED_KERNEL)
+        first, second = _run(script, env=env), _run(script, env=env)
+        assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
+        assert [int(v) for v in first.stdout.split()] == [0, proc.pid]  # compiled in the fork
+        assert [int(v) for v in second.stdout.split()] == [1, proc.pid]  # loaded by the server
+        assert "more cached kernels loaded" in log.read_text()
+        assert len(os.listdir(f"/proc/{proc.pid}/task")) == 1
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+        shutil.rmtree(sockets, ignore_errors=True)

@@ -1,10 +1,10 @@
 """``kat serve``: a warm process that runs workflow jobs in forks of itself.
 
-It imports what the jobs import, sets up numba's target context and loads the cached kernels once
-(kat.serve.warm), then, per request on its Unix socket (:mod:`kat.serve.protocol`), forks a child that
-takes the client's working directory, environment, umask, stdin, stdout and stderr (file descriptors
-passed over the socket), runs the client's script as ``python SCRIPT ARGS`` would, and exits with its
-status, which goes back to the client.
+It imports what the jobs import, sets up numba's target context and loads the cached kernels
+(kat.serve.warm; again after each job, which on a cold cache compiled and cached more), then, per request
+on its Unix socket (:mod:`kat.serve.protocol`), forks a child that takes the client's working directory,
+environment, umask, stdin, stdout and stderr (file descriptors passed over the socket), runs the client's
+script as ``python SCRIPT ARGS`` would, and exits with its status, which goes back to the client.
 
 Fork-safety: the server never starts a thread (numba's threading layer, a thread pool, BLAS's or
 pyarrow's allocator threads); it checks it has one OS thread before it serves. It seeds nothing: each
@@ -31,10 +31,11 @@ import sys
 import threading
 import time
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 
 from kat.serve import client, protocol
-from kat.serve.warm import preload
+from kat.serve.warm import load_cached_kernels, preload
 
 PR_SET_PDEATHSIG = 1
 
@@ -69,8 +70,10 @@ class Server:
     """The listening socket, the running jobs (child pid -> client connection) and the event loop."""
 
     def __init__(self, path: Path, version: str, parent: int | None = None,
-                 idle_timeout: float | None = None, verbose: bool = False) -> None:
+                 idle_timeout: float | None = None, verbose: bool = False,
+                 reload: Callable[[], int] | None = None) -> None:
         self.path, self.version, self.parent = path, version, parent
+        self.reload = reload  # loads newly cached kernels, returns how many (None: never)
         self.idle_timeout, self.verbose = idle_timeout, verbose
         self.env = protocol.startup_env(os.environ)
         self.jobs: dict[int, socket.socket | None] = {}
@@ -269,6 +272,20 @@ class Server:
             with contextlib.suppress(OSError):
                 protocol.send(conn, {"status": code})
             conn.close()
+        self.refresh_kernels()
+
+    def refresh_kernels(self) -> None:
+        """Load the kernels the finished jobs added to numba's cache (on a cold cache the server started
+        with few, and each job would otherwise load every kernel it calls itself, ~0.5 s a job); stop
+        serving if that started a thread, which forking must not copy."""
+        if self.reload is None:
+            return
+        loaded = self.reload()
+        if loaded:
+            self.log(f"{loaded} more cached kernels loaded")
+            if os_threads() != 1:
+                self.log("loading kernels started a thread; not serving any more")
+                self.stopping = True
 
     # the child
 
@@ -369,7 +386,7 @@ def serve(path: Path | None = None, parent: int | None = None, idle_timeout: flo
               "running threads); not serving", file=sys.stderr)
         return 1
     server = Server(Path(path) if path else protocol.socket_path(version), version, parent, idle_timeout,
-                    verbose)
+                    verbose, reload=load_cached_kernels)
     try:
         server.listen()
         print(f"ready {server.path}", flush=True)

@@ -9,6 +9,7 @@ that does (kat._numba_cache), so this module should change rarely.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 # what the handed-off jobs import (workflow/scripts/ne_run.py, td_run.py, baselines.py) and the modules
@@ -48,11 +49,15 @@ def load_cached_kernels() -> int:
             if not isinstance(obj, Dispatcher) or not isinstance(cache, FunctionCache):
                 continue
             try:  # numba's cache index: {(signature, machine, code hashes): file}
-                keys = list(cache._cache_file._load_index())
+                cache_file = cache._cache_file
+                index = cache_file._load_index()
                 codegen = obj.targetctx.codegen()
-                for key in keys:
+                for key, data_name in index.items():
                     sig = key[0]
-                    if key == cache._index_key(sig, codegen) and sig not in obj.overloads:
+                    # numba writes the index before the data file: a name without its file is another
+                    # process's compile in progress, which compile() here would repeat in full
+                    if (key == cache._index_key(sig, codegen) and sig not in obj.overloads
+                            and os.path.exists(os.path.join(cache_file._cache_path, data_name))):
                         obj.compile(sig)
                         loaded += 1
             except Exception:  # an unreadable index: the job loads (or compiles) the kernel itself
