@@ -56,11 +56,25 @@ def test_falling_runs_do_not_learn():
 def test_pooled_per_task_check():
     pooled = learning_by_task(_study())
     assert list(pooled["task"]) == ["4v3", "6v5"] and pooled["learns"].all()
+    assert list(pooled["method"]) == ["all", "all"]  # one method: no per-method rows
     assert pooled["n"].eq(10).all()  # 1 method x 1 variant x 2 transfers x 5 seeds
     flat = learning_by_task(_flatten_targets(_study(), drop=0.05))
     assert not flat["learns"].any()
     md = "\n".join(learning_markdown(learning_cells(_study()), pooled))
-    assert "| 4v3 | 10 |" in md
+    assert "| 4v3 | all | 10 |" in md
+
+
+def test_pooled_check_per_method_tells_a_flat_method_from_a_learning_one():
+    data = synthetic_study(seeds=5, tasks=("4v3",), generations=5, population=3,
+                           methods=("neat", "hyperneat"), variants=("ons",), algorithms=("sarsa",))
+    progress = data.ne_progress.copy()
+    keys = ["method", "variant", "task", "transfer", "seed"]
+    flat = (progress["transfer"] != "source") & (progress["method"] == "hyperneat")
+    progress.loc[flat, "max_performance"] = progress[flat].groupby(keys)["max_performance"].transform("first")
+    pooled = learning_by_task(StudyData(data.runs, progress, data.ne_final, data.td_progress))
+    rows = {r.method: r for r in pooled.itertuples(index=False)}
+    assert list(pooled["method"]) == ["all", "hyperneat", "neat"] and rows["all"].n == 20
+    assert rows["neat"].learns and not rows["hyperneat"].learns and rows["hyperneat"].gain == 0.0
 
 
 def test_too_few_seeds_are_reported_as_untestable():

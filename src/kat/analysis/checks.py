@@ -75,19 +75,25 @@ def learning_cells(data: StudyData) -> pd.DataFrame:
 
 
 def learning_by_task(data: StudyData) -> pd.DataFrame:
-    """Per target task, every NE run of it pooled (all methods, variants, transfers and seeds): runs,
-    mean first and final best, mean gain, the paired one-sided test and whether the task's runs learn."""
+    """Per target task, every NE run of it pooled (all variants, transfers and seeds): first over both
+    methods (``method`` "all"), then, when the study has more than one, per method; with the runs, mean
+    first and final best, mean gain, the paired one-sided test and whether the pooled runs learn."""
     runs = run_learning(data)
     runs = runs[runs["transfer"] != "source"]
+    methods = sorted(runs["method"].unique())
     rows = []
     for task in sorted(runs["task"].unique(), key=task_key):
-        group = runs[runs["task"] == task]
-        p, min_p = paired_increase(group["first"], group["final"])
-        rows.append({"task": task, "n": int(len(group)), "first": float(group["first"].mean()),
-                     "final": float(group["final"].mean()),
-                     "gain": float((group["final"] - group["first"]).mean()), "p": p, "min_p": min_p,
-                     "learns": bool(p < ALPHA)})
-    return pd.DataFrame(rows, columns=["task", "n", "first", "final", "gain", "p", "min_p", "learns"])
+        of_task = runs[runs["task"] == task]
+        groups = [("all", of_task)] + ([(m, of_task[of_task["method"] == m]) for m in methods]
+                                       if len(methods) > 1 else [])
+        for method, group in groups:
+            p, min_p = paired_increase(group["first"], group["final"])
+            rows.append({"task": task, "method": method, "n": int(len(group)),
+                         "first": float(group["first"].mean()), "final": float(group["final"].mean()),
+                         "gain": float((group["final"] - group["first"]).mean()), "p": p, "min_p": min_p,
+                         "learns": bool(p < ALPHA)})
+    return pd.DataFrame(rows, columns=["task", "method", "n", "first", "final", "gain", "p", "min_p",
+                                       "learns"])
 
 
 def learning_summary(cells: pd.DataFrame) -> str:
@@ -112,10 +118,12 @@ def learning_markdown(cells: pd.DataFrame, by_task: pd.DataFrame | None = None) 
     row per cell."""
     lines = ["## Check: does evolution learn at this scale?", "", learning_summary(cells) + ".", ""]
     if by_task is not None and len(by_task):
-        lines += ["Every NE run of a target task pooled (all methods, variants, transfers, seeds):", "",
-                  "| task | runs | gen 1 | final | gain | p | learns |", "|---|---|---|---|---|---|---|"]
-        lines += [f"| {r.task} | {r.n} | {r.first:.3f} | {r.final:.3f} | {r.gain:+.3f} | {r.p:.3g} | "
-                  f"{'yes' if r.learns else 'no'} |" for r in by_task.itertuples(index=False)]
+        lines += ["Every NE run of a target task pooled (all variants, transfers and seeds; both methods, "
+                  "then each):", "",
+                  "| task | method | runs | gen 1 | final | gain | p | learns |",
+                  "|---|---|---|---|---|---|---|---|"]
+        lines += [f"| {r.task} | {r.method} | {r.n} | {r.first:.3f} | {r.final:.3f} | {r.gain:+.3f} | "
+                  f"{r.p:.3g} | {'yes' if r.learns else 'no'} |" for r in by_task.itertuples(index=False)]
         lines.append("")
     if not len(cells):
         return lines
