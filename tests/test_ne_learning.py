@@ -282,3 +282,13 @@ def test_seed_structure_gives_every_genome_the_fitted_structure_with_shared_inno
     assert first[0] != first[1]
     with pytest.raises(ValueError, match="parameters"):
         seed_structure(neat.Population(config, seed=1), hidden, np.random.default_rng(0), theta[:5])
+
+
+def test_scale_diagnostic_reports_each_method_and_task(capsys):
+    from kat.ne.diagnose import main
+
+    main(["scale", "--regime", "study", "--methods", "neat", "--pop", "6", "--trials", "2",
+          "--source-generations", "2", "--generations", "2", "--tasks", "3v2", "4v3", "--seeds", "3"])
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[:2] for line in lines] == [["neat", "3v2"], ["neat", "4v3"]]
+    assert all("pop 6 trials 2 gens 2" in line and "CPU s per run" in line for line in lines)

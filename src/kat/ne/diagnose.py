@@ -160,6 +160,38 @@ def cmd_search(args) -> None:
               f"({len(fresh)} runs)", flush=True)
 
 
+def cmd_scale(args) -> None:
+    """Does a run at this scale gain? From scratch, ``--seeds`` runs per method and task (the variants in
+    turn, os ns ons gns ogn, as the study's cells mix them): the mean generation-1 and final best
+    normalised performance, their paired one-sided Wilcoxon p (the claims report's learning check) and
+    the population mean's gain; the source task runs ``--source-generations``, the others
+    ``--generations``."""
+    import time
+
+    from scipy import stats
+
+    sim = REGIMES[args.regime]()
+    settings = _settings(args)
+    variants = ("os", "ns", "ons", "gns", "ogn")
+    for method in args.methods:
+        for task in args.tasks:
+            generations = args.source_generations if task == args.source_task else args.generations
+            first, final, mean_gain = [], [], []
+            start = time.process_time()
+            for seed in range(args.seed, args.seed + args.seeds):
+                spec = RunSpec(method, variants[seed % len(variants)], task, seed, generations, settings, sim)
+                gens = evolve(spec, progress=None).generations
+                first.append(gens["max_performance"].iloc[0])
+                final.append(gens["max_performance"].iloc[-1])
+                mean_gain.append(gens["mean_performance"].iloc[-1] - gens["mean_performance"].iloc[0])
+            gain = np.subtract(final, first)
+            p = stats.wilcoxon(gain, alternative="greater").pvalue if np.any(gain) else 1.0
+            print(f"{method:<9} {task} pop {settings.pop_size} trials {settings.trials} gens {generations}: "
+                  f"gen 1 {np.mean(first):.3f} final {np.mean(final):.3f} gain {gain.mean():+.3f} "
+                  f"(sd {gain.std(ddof=1):.3f}, p {p:.3g}), population mean gain {np.mean(mean_gain):+.3f}, "
+                  f"{(time.process_time() - start) / args.seeds:.2f} CPU s per run", flush=True)
+
+
 def cmd_mutations(args) -> None:
     """What one mutation moves: share of children whose decisions change, per method and scheme, for the
     population of generation 1 and of generation ``--generations``."""
@@ -362,6 +394,14 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--seeds", type=int, default=3)
     s.add_argument("--fresh", type=int, default=100)
     s.set_defaults(func=cmd_search)
+
+    sc = sub.add_parser("scale", help="gen-1 against final best of runs from scratch at one scale, per task")
+    common(sc)
+    sc.add_argument("--tasks", nargs="+", default=["3v2", "5v3", "6v4"])
+    sc.add_argument("--source-task", default="3v2")
+    sc.add_argument("--source-generations", type=int, default=8)
+    sc.add_argument("--seeds", type=int, default=20)
+    sc.set_defaults(func=cmd_scale)
 
     m = sub.add_parser("mutations", help="share of children whose substrate decisions change, per scheme")
     common(m)
