@@ -108,3 +108,16 @@ def test_evidence_selection_names_the_issue_outputs():
 @pytest.mark.skipif(not (PUBLISHED_EVIDENCE / MANIFEST).is_file(), reason="no evidence study published yet")
 def test_published_evidence_matches_its_manifest():
     assert check_published(PUBLISHED_EVIDENCE) == []
+
+
+@pytest.mark.skipif(not (PUBLISHED_EVIDENCE / MANIFEST).is_file(), reason="no evidence study published yet")
+def test_the_published_claims_report_resolves_to_its_runs_configs_and_commit(capsys):
+    manifest = json.loads((PUBLISHED_EVIDENCE / MANIFEST).read_text())
+    assert main(["provenance", str(PUBLISHED_EVIDENCE / "report" / "claims.md")]) == 0
+    text = capsys.readouterr().out
+    assert "rule ne_run" in text and "rule td_run" in text and "0 problems" in text
+    tree = manifest_chain(PUBLISHED_EVIDENCE / "report" / "claims.md")
+    runs = [n for n in tree.walk() if n.rule == "ne_run"]
+    seeds = {n.seed for n in runs}
+    assert len(seeds) == manifest["config"]["study"]["seeds"] >= 10  # the issue's floor per cell
+    assert all(n.commit and not n.dirty and n.config for n in runs)
