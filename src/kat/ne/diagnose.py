@@ -168,24 +168,24 @@ def cmd_scale(args) -> None:
     ``--generations``."""
     import time
 
-    from scipy import stats
+    from kat.analysis.checks import paired_increase
+    from kat.layout import VARIANTS
 
     sim = REGIMES[args.regime]()
     settings = _settings(args)
-    variants = ("os", "ns", "ons", "gns", "ogn")
     for method in args.methods:
         for task in args.tasks:
             generations = args.source_generations if task == args.source_task else args.generations
             first, final, mean_gain = [], [], []
             start = time.process_time()
             for seed in range(args.seed, args.seed + args.seeds):
-                spec = RunSpec(method, variants[seed % len(variants)], task, seed, generations, settings, sim)
+                spec = RunSpec(method, VARIANTS[seed % len(VARIANTS)], task, seed, generations, settings, sim)
                 gens = evolve(spec, progress=None).generations
                 first.append(gens["max_performance"].iloc[0])
                 final.append(gens["max_performance"].iloc[-1])
                 mean_gain.append(gens["mean_performance"].iloc[-1] - gens["mean_performance"].iloc[0])
             gain = np.subtract(final, first)
-            p = stats.wilcoxon(gain, alternative="greater").pvalue if np.any(gain) else 1.0
+            p, _ = paired_increase(first, final)
             print(f"{method:<9} {task} pop {settings.pop_size} trials {settings.trials} gens {generations}: "
                   f"gen 1 {np.mean(first):.3f} final {np.mean(final):.3f} gain {gain.mean():+.3f} "
                   f"(sd {gain.std(ddof=1):.3f}, p {p:.3g}), population mean gain {np.mean(mean_gain):+.3f}, "
