@@ -216,6 +216,48 @@ def test_learning_table_from_a_workflows_results(tmp_path, capsys):
         curves_from_results(tmp_path / "nothing")
 
 
+def test_learning_curves_drawn_beside_table_a1(tmp_path):
+    """--figure draws the target curves (mean over seeds per generation) with Table A.1's cell at each
+    curve's end, writes reproducible bytes, and a file it cannot write is refused before any work."""
+    from kat.layout import NE_PATTERN
+    from kat.ne.learning_bench import main_learning
+    from kat.ne.learning_figure import learning_figure
+
+    rows = [{"method": m, "transfer": t, "task": "4v3", "seed": s, "generation": g,
+             "max_performance": 0.3 + 0.01 * g + 0.02 * s}
+            for m in ("neat", "hyperneat") for t in ("with", "without") for s in range(3) for g in (1, 2, 3)]
+    curves = pd.DataFrame(rows)
+    fig = learning_figure(curves, summarise(curves))
+    (ax,) = fig.axes
+    means = sorted({round(float(y), 6) for line in ax.get_lines() for y in line.get_ydata()})
+    assert {0.33, 0.34, 0.35} <= set(means)  # the seeds' mean of each generation
+    assert 0.736 in means and 0.479 in means  # Table A.1: HyperNEAT ONS 4v3 with, NEAT ONS 4v3 without
+    with pytest.raises(ValueError, match="no target-task runs"):
+        learning_figure(curves.assign(transfer="source"), summarise(curves))
+
+    parser = argparse.ArgumentParser()
+    add_parser(parser.add_subparsers())
+    results = tmp_path / "results"
+    for transfer in ("bt", "nt"):
+        for seed in range(2):
+            run = results / NE_PATTERN.format(method="neat", variant="ons", task="4v3", transfer=transfer,
+                                              seed=f"{seed:02d}")
+            run.mkdir(parents=True)
+            pd.DataFrame({"generation": [0, 1], "max_performance": [0.3, 0.4 + 0.01 * seed],
+                          "mean_performance": 0.2, "species": 3, "mean_complexity": 20.0,
+                          "pruning": False}).to_parquet(run / "generations.parquet")
+    pngs = []
+    for name in ("a.png", "b.png"):
+        args = parser.parse_args(["learning", "--from-results", str(results),
+                                  "--figure", str(tmp_path / name)])
+        assert main_learning(args) == 0
+        pngs.append((tmp_path / name).read_bytes())
+    assert pngs[0][:8] == b"\x89PNG\r\n\x1a\n" and pngs[0] == pngs[1]
+    args = parser.parse_args(["learning", "--from-results", str(tmp_path / "nothing"), "--figure", "x.pdf"])
+    with pytest.raises(SystemExit, match="must end in .png or .svg"):
+        main_learning(args)
+
+
 def test_fitted_cppn_genome_paints_the_weights_of_its_parameters():
     """cppn_genome(fit_cppn's parameters) is a real CPPN: kat's substrate path paints exactly the weights
     the fit's model computes, W = 5 * bipolar_sigmoid(sum_h a_h G(u_h . q + c_h) + lin . q + d)."""

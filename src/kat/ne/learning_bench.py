@@ -205,7 +205,11 @@ def plan_from_args(args) -> LearningPlan:
 
 
 def main_learning(args) -> int:
-    """``python -m kat.bench learning``: run the plan, print the table, optionally save the curves."""
+    """``python -m kat.bench learning``: run the plan, print the table, optionally save the curves and
+    draw them beside Table A.1."""
+    figure = args.figure
+    if figure and Path(figure).suffix.lstrip(".").lower() not in ("png", "svg"):
+        raise SystemExit(f"kat.bench learning: --figure {figure}: the file must end in .png or .svg")
     if args.from_results:
         try:
             curves = curves_from_results(args.from_results, args.variant)
@@ -233,6 +237,11 @@ def main_learning(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
         curves.to_csv(out / "learning_curves.csv", index=False)
         table.to_csv(out / "learning_summary.csv", index=False)
+    if figure:
+        from kat.ne.learning_figure import learning_figure, save_learning_figure
+
+        print(f"[learning] figure: {save_learning_figure(learning_figure(curves, table), figure)}",
+              file=sys.stderr)
     return 0
 
 
@@ -257,5 +266,7 @@ def add_parser(sub) -> None:
     p.add_argument("--set", action="append", type=setting_override("ne"),
                    help="ne setting key=value (repeatable)")
     p.add_argument("--out", default=None, help="directory for learning_curves.csv and learning_summary.csv")
+    p.add_argument("--figure", metavar="FILE", default=None,
+                   help="draw the target-task curves beside Table A.1 into FILE (.png or .svg)")
     p.add_argument("--from-results", metavar="RESULTS_DIR", default=None,
                    help="summarise a workflow's finished NE runs instead of running (scale flags ignored)")
