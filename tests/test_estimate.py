@@ -9,6 +9,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -80,3 +81,56 @@ def test_the_estimate_plans_the_jobs_of_the_workflow_dag(tmp_path):
     by_name = {j.name: j for j in jobs}
     assert by_name["replay/hyperneat/6v5"].after == ("aggregate",)
     assert len(by_name["analysis/tables_index"].after) == dag["analysis_table"]
+
+
+def _write_run(results: Path, method: str, task: str, transfer: str, seed: int, holds) -> None:
+    from kat.layout import NE_PATTERN
+
+    run = results / NE_PATTERN.format(method=method, variant="ons", task=task, transfer=transfer,
+                                      seed=f"{seed:02d}")
+    run.mkdir(parents=True)
+    pd.DataFrame({"generation": range(len(holds)), "mean_objective_s": holds,
+                  "max_performance": 0.5}).to_parquet(run / "generations.parquet")
+
+
+def test_hold_profiles_scale_the_ne_runs(tmp_path):
+    """--holds-from: a generation costs the calibrated one times the profile's hold over the
+    calibration's (the last generation's hold beyond the profile), a target task without a profile
+    borrows the nearest task's, and a cell without any keeps the flat cost."""
+    from kat.hold_profile import growth, read_profiles
+
+    _write_run(tmp_path, "neat", "3v2", "source", 0, [4.0, 8.0])
+    _write_run(tmp_path, "neat", "3v2", "source", 1, [4.0, 8.0, 12.0])
+    _write_run(tmp_path, "neat", "4v3", "nt", 0, [8.0] * 8)
+    _write_run(tmp_path, "neat", "6v5", "nt", 0, [2.0] * 8)
+    profiles = read_profiles(tmp_path)
+    assert profiles.runs[("neat", "3v2", "source")] == 2
+    assert profiles.holds[("neat", "3v2", "source")].tolist() == [4.0, 8.0, 12.0]  # each over its runs
+    assert growth(profiles.holds[("neat", "3v2", "source")], 4, 4.0) == pytest.approx(1 + 2 + 3 + 3)
+    assert profiles.lookup("neat", "5v4", "nt")[1] == ("neat", "4v3", "nt")  # tie: the smaller task
+    assert profiles.lookup("neat", "6v4", "nt")[1] == ("neat", "6v5", "nt")
+    assert profiles.lookup("neat", "4v3", "bt") is None and profiles.lookup("hyperneat", "4v3", "nt") is None
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    study = Study.from_config(config)
+    cal = _flat_calibration(study, config["tasks"])
+    cal.ne_hold = {key: 4.0 for key in cal.ne_generation}
+    flat = {j.name: j.seconds for j in study_jobs(study, cal, config["tasks"], 1000)}
+    scaled = {j.name: j.seconds for j in study_jobs(study, cal, config["tasks"], 1000, profiles)}
+    assert scaled["ne/neat/os/3v2/source/00"] == pytest.approx(1.0 + (1 + 2 + 3 + 3) * 0.5)
+    assert scaled["ne/neat/ns/5v3/nt/02"] == pytest.approx(1.0 + 8 * 2.0 * 0.5)  # 4v3's profile
+    assert scaled["ne/neat/ons/6v5/nt/01"] == pytest.approx(1.0 + 8 * 0.5 * 0.5)
+    for name in ("ne/neat/ons/6v5/bt/01", "ne/hyperneat/ons/4v3/nt/00", "td/q/4v3/nt/01"):
+        assert scaled[name] == flat[name]
+
+    with pytest.raises(ValueError, match="no finished NE runs"):
+        read_profiles(tmp_path / "empty")
+    with pytest.raises(ValueError, match="positive"):
+        growth(profiles.holds[("neat", "4v3", "nt")], 3, 0.0)
+
+
+def test_estimate_refuses_a_results_dir_without_runs_before_calibrating(tmp_path):
+    from kat.cli import main
+
+    with pytest.raises(SystemExit, match="--holds-from .*no finished NE runs"):
+        main(["estimate", "--config", str(ROOT / "config" / "config.yaml"), "--holds-from", str(tmp_path)])

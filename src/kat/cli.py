@@ -113,7 +113,14 @@ def cmd_estimate(args: argparse.Namespace) -> int:
 
     if args.cores < 1 or args.generations < 1 or args.td_episodes < 1:
         raise SystemExit("kat estimate: --cores, --generations and --td-episodes must be at least 1")
-    estimate(args.config, args.cores, args.generations, args.td_episodes)
+    if args.holds_from is not None:
+        from kat.hold_profile import read_profiles
+
+        try:
+            read_profiles(args.holds_from)  # before the calibration's minutes
+        except ValueError as exc:
+            raise SystemExit(f"kat estimate: --holds-from {exc}") from None
+    estimate(args.config, args.cores, args.generations, args.td_episodes, holds_from=args.holds_from)
     return 0
 
 
@@ -128,6 +135,9 @@ def add_estimate_parser(sub) -> None:
                      help="calibration generations per NE method and task")
     est.add_argument("--td-episodes", type=int, default=300,
                      help="calibration episodes per TD algorithm and task")
+    est.add_argument("--holds-from", metavar="RESULTS_DIR", default=None,
+                     help="scale each NE run by the hold profile of the finished runs under RESULTS_DIR "
+                          "(their mean hold per generation against the calibration's)")
     est.set_defaults(func=cmd_estimate)
 
 

@@ -20,8 +20,12 @@ everything) on N cores, longest ready job first, as Snakemake's scheduler roughl
 
 What this leaves out, and why the check against a real run matters: evolved keepers hold the ball
 longer than the early generations calibrated here, so later generations (and bt runs, which start from
-evolved populations) cost more; TD episodes lengthen as the keepers learn. The README states how the
-estimate compared with a measured run.
+evolved populations) cost more; TD episodes lengthen as the keepers learn. ``--holds-from RESULTS``
+scales each NE run by the hold profile of finished runs (:mod:`kat.hold_profile`): generation g of a
+cell costs the calibrated generation times the profile's mean hold at g over the calibration's own.
+Without it every generation costs what the first ones did, which suits a reduced scale (its runs barely
+learn) and underestimates a thesis-scale study. The README states how the estimate compared with
+measured runs.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from typing import TextIO
 
 import yaml
 
+from kat.hold_profile import HoldProfiles, growth, read_profiles
 from kat.study import Study
 
 
@@ -44,6 +49,7 @@ class Calibration:
     """Measured unit costs (seconds)."""
 
     ne_generation: dict[tuple[str, str], float] = field(default_factory=dict)  # (method, task)
+    ne_hold: dict[tuple[str, str], float] = field(default_factory=dict)  # its genomes' mean hold, s
     td_episode: dict[tuple[str, str], float] = field(default_factory=dict)  # (algorithm, task)
     baseline_episode: dict[str, float] = field(default_factory=dict)  # task
     job_overhead: float = 0.0
@@ -90,12 +96,15 @@ def calibrate(study: Study, tasks: list[str], baseline_policies: list[str], gene
         evolve(RunSpec(method, "os", study.source_task, 0, 1, study.ne, study.sim), None, progress=None)
         for task in ne_tasks:
             t0, c0 = time.perf_counter(), time.process_time()
-            evolve(RunSpec(method, "os", task, 0, generations, study.ne, study.sim), None, progress=None)
+            result = evolve(RunSpec(method, "os", task, 0, generations, study.ne, study.sim), None,
+                            progress=None)
             cal.ne_generation[(method, task)] = (time.process_time() - c0) / generations
+            cal.ne_hold[(method, task)] = float(result.generations["mean_objective_s"].mean())
             timed_wall += time.perf_counter() - t0
             timed_cpu += time.process_time() - c0
             _say(progress, f"NE {method} {task}: {cal.ne_generation[(method, task)]:.3f} s per generation "
-                           f"({study.ne.pop_size} x {study.ne.trials} episodes)")
+                           f"({study.ne.pop_size} x {study.ne.trials} episodes, mean hold "
+                           f"{cal.ne_hold[(method, task)]:.2f} s)")
     for algorithm in study.algorithms:
         config = study.td.replace(algorithm=algorithm)
         learn_run(TDRunSpec(study.source_task, 0, config, min(td_episodes, 50), study.sim), progress=None)
@@ -171,26 +180,36 @@ def _replay_cost(study: Study) -> float:
         return time.process_time() - t0
 
 
-def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episodes: int) -> list[Job]:
+def ne_run_units(study: Study, cal: Calibration, cell: dict, profiles: HoldProfiles | None) -> float:
+    """An NE run's cost in calibrated generations: its generation count, or with ``profiles`` the sum of
+    the profile's hold per generation relative to the calibration's mean hold."""
+    generations = study.ne_generations(cell["transfer"])
+    found = None if profiles is None else profiles.lookup(cell["method"], cell["task"], cell["transfer"])
+    if found is None:
+        return float(generations)
+    return growth(found[0], generations, cal.ne_hold[(cell["method"], cell["task"])])
+
+
+def study_jobs(study: Study, cal: Calibration, tasks: list[str], baseline_episodes: int,
+               profiles: HoldProfiles | None = None) -> list[Job]:
     """Every job of the study's workflow (the jobs of ``snakemake all`` but ``all`` itself) with its
-    predicted cost, the jobs it waits for and its rule."""
+    predicted cost, the jobs it waits for and its rule; NE runs scaled by ``profiles`` when given."""
     from kat.analysis.catalogue import table_ids
     from kat.analysis.figures import expected_figure_files
     from kat.sim.task import Task
 
     jobs = []
     # a run job: its units (generations or episodes) times their calibrated cost; a bt run after its source
-    runs = (("ne", study.ne_cells(), ("method", "variant"), study.ne_generations,
+    runs = (("ne", study.ne_cells(), ("method", "variant"), lambda c: ne_run_units(study, cal, c, profiles),
              lambda c: cal.ne_generation[(c["method"], c["task"])]),
-            ("td", study.td_cells(), ("algorithm",), study.td_episodes,
+            ("td", study.td_cells(), ("algorithm",), lambda c: study.td_episodes(c["transfer"]),
              lambda c: cal.td_episode[(c["algorithm"], c["task"])]))
     for kind, cells, keys, units, unit_cost in runs:
         for c in cells:
             head = "/".join([kind, *(c[k] for k in keys)])
             name = f"{head}/{c['task']}/{c['transfer']}/{c['seed']}"
             after = (f"{head}/{study.source_task}/source/{c['seed']}",) if c["transfer"] == "bt" else ()
-            jobs.append(Job(name, kind, cal.job_overhead + units(c["transfer"]) * unit_cost(c), after,
-                            f"{kind}_run"))
+            jobs.append(Job(name, kind, cal.job_overhead + units(c) * unit_cost(c), after, f"{kind}_run"))
     for task in tasks:
         name = Task.parse(task).name
         jobs.append(Job(f"baselines/{name}", "baselines",
@@ -240,6 +259,29 @@ def schedule(jobs: list[Job], cores: int) -> float:
     return now
 
 
+def _growth_lines(study: Study, cal: Calibration, profiles: HoldProfiles) -> list[tuple[tuple, str]]:
+    """Per (method, task, transfer) of the study: the profile it used and its run's calibrated
+    generations against its generation count."""
+    lines = []
+    seen = set()
+    for c in study.ne_cells():
+        key = (c["method"], c["task"], c["transfer"])
+        if key in seen:
+            continue
+        seen.add(key)
+        found = profiles.lookup(*key)
+        n = study.ne_generations(c["transfer"])
+        if found is None:
+            lines.append((key, f"{n} generations (no profile: the calibration's hold)"))
+            continue
+        units = ne_run_units(study, cal, c, profiles)
+        source = "" if found[1] == key else f" (profile of {'/'.join(found[1])})"
+        lines.append((key, f"{units:.1f} for {n} generations, x{units / n:.2f}; hold "
+                           f"{cal.ne_hold[(c['method'], c['task'])]:.2f} s calibrated, {found[0][0]:.2f} -> "
+                           f"{found[0][-1]:.2f} s in {profiles.runs[found[1]]} runs{source}"))
+    return lines
+
+
 def _hms(seconds: float) -> str:
     h, rest = divmod(int(round(seconds)), 3600)
     m, s = divmod(rest, 60)
@@ -247,10 +289,13 @@ def _hms(seconds: float) -> str:
 
 
 def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episodes: int = 300,
-             progress: TextIO | None = sys.stderr, out: TextIO = sys.stdout) -> dict:
-    """Calibrate on this machine, then print and return the study's predicted cost."""
+             progress: TextIO | None = sys.stderr, out: TextIO = sys.stdout,
+             holds_from: str | Path | None = None) -> dict:
+    """Calibrate on this machine, then print and return the study's predicted cost (NE runs scaled by
+    the hold profiles of the finished runs under ``holds_from``, when given)."""
     config = yaml.safe_load(Path(config_path).read_text()) or {}
     study = Study.from_config(config)
+    profiles = read_profiles(holds_from) if holds_from is not None else None
     tasks = list(config.get("tasks") or [study.source_task, *study.target_tasks])
     baselines = config.get("baselines") or {}
     policies = list(baselines.get("policies", ["hold", "random", "handcoded"]))
@@ -259,7 +304,12 @@ def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episo
                    f"task, {td_episodes} episodes per TD algorithm and task) ...")
     cal = calibrate(study, tasks, policies, generations, td_episodes, progress=progress)
     _say(progress, f"calibration took {cal.seconds:.0f} s")
-    jobs = study_jobs(study, cal, tasks, baseline_episodes)
+    jobs = study_jobs(study, cal, tasks, baseline_episodes, profiles)
+    if profiles is not None:
+        _say(progress, f"hold profiles from {holds_from} ({sum(profiles.runs.values())} runs); a run's cost "
+                       "in calibrated generations, per method, task and transfer:")
+        for key, line in _growth_lines(study, cal, profiles):
+            _say(progress, f"  {'/'.join(key):<22} {line}")
     kinds = {}
     for j in jobs:
         n, s = kinds.get(j.kind, (0, 0.0))
