@@ -4,7 +4,8 @@
 #   snakemake --configfile config/levels.yaml --cores 2 ne_runs
 #   python -m kat.bench learning --from-results results
 # (run it in a checkout of its own, or with the default study's results/ moved aside: the runs share
-# results/). About 6 core-hours on this machine with the released kernel of 2026-12-15.
+# results/). `kat estimate --config config/levels.yaml --holds-from results` predicts 3.3 core-hours
+# (1 h 38 min on 2 cores) with the kernel of 2026-12-15 and this study's own finished runs.
 tasks: [3v2, 4v3, 6v5]
 study:
   source_task: 3v2
