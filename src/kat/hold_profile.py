@@ -12,14 +12,13 @@ what the calibration measures here.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from kat.layout import NE_PATTERN
+from kat.layout import finished_ne_runs
 from kat.sim.task import Task
 
 Key = tuple[str, str, str]  # method, task, transfer
@@ -52,13 +51,8 @@ class HoldProfiles:
 
 def read_profiles(results: str | Path) -> HoldProfiles:
     """The hold profiles of every finished NE run under ``results`` (a workflow's results directory)."""
-    pattern = re.compile(NE_PATTERN.replace("{", "(?P<").replace("}", ">[^/]+)") + "/generations.parquet$")
     per_key: dict[Key, list[np.ndarray]] = {}
-    for path in sorted(Path(results).glob("runs/ne/method~*/variant~*/*/*/*/generations.parquet")):
-        match = pattern.search(path.as_posix())
-        if match is None:
-            continue
-        cell = match.groupdict()
+    for cell, path in finished_ne_runs(results):
         g = pd.read_parquet(path, columns=["generation", "mean_objective_s"]).sort_values("generation")
         key = (cell["method"], Task.parse(cell["task"]).name, cell["transfer"])
         per_key.setdefault(key, []).append(g["mean_objective_s"].to_numpy(dtype=float))

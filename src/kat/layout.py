@@ -3,6 +3,9 @@ its cells, the results root, each run's directory and artifacts, and the checkpo
 run. The workflow rules, the runs, the aggregation and ``kat verify`` all take these
 names from here, so they cannot disagree."""
 
+import re
+from pathlib import Path
+
 # the values of a cell's coordinates (kat.study); the wildcard constraints of the rules are these
 METHODS = ("neat", "hyperneat")
 VARIANTS = ("os", "ns", "ons", "gns", "ogn")
@@ -23,3 +26,17 @@ NE_ARTIFACTS = (
 TD_ARTIFACTS = ("log.parquet", "weights.npy", "run.json")
 # present only while a run is unfinished: not an artifact, so Snakemake leaves it for the rerun
 CHECKPOINT_FILE = "checkpoint.pkl"
+
+
+def finished_ne_runs(results: str | Path, artifact: str = "generations.parquet",
+                     variant: str = "*") -> list[tuple[dict[str, str], Path]]:
+    """Every NE run under ``results`` that has written ``artifact``: its coordinates (the fields of
+    NE_PATTERN, as strings) and the artifact's path, in path order; ``variant`` narrows the search."""
+    pattern = re.compile(NE_PATTERN.replace("{", "(?P<").replace("}", ">[^/]+)") + "/" + re.escape(artifact)
+                         + "$")
+    found = []
+    for path in sorted(Path(results).glob(f"runs/ne/method~*/variant~{variant}/*/*/*/{artifact}")):
+        match = pattern.search(path.as_posix())
+        if match is not None:
+            found.append((match.groupdict(), path))
+    return found

@@ -96,17 +96,10 @@ RESULT_TRANSFER = {"source": "source", "bt": "with", "nt": "without"}
 def curves_from_results(results: str | Path, variant: str = "ons") -> pd.DataFrame:
     """The bench's curves from a workflow's finished NE runs (``results/runs/ne/...``, e.g. the study of
     docs/learning.md §7 run by Snakemake): the same columns as :func:`run_learning` gives."""
-    import re
+    from kat.layout import finished_ne_runs
 
-    from kat.layout import NE_PATTERN
-
-    pattern = re.compile(NE_PATTERN.replace("{", "(?P<").replace("}", ">[^/]+)") + "/generations.parquet$")
     rows = []
-    for path in sorted(Path(results).glob(f"runs/ne/method~*/variant~{variant}/*/*/*/generations.parquet")):
-        match = pattern.search(path.as_posix())
-        if match is None:
-            continue
-        cell = match.groupdict()
+    for cell, path in finished_ne_runs(results, variant=variant):
         g = pd.read_parquet(path)
         rows.append(pd.DataFrame({
             "method": cell["method"], "transfer": RESULT_TRANSFER[cell["transfer"]], "task": cell["task"],
