@@ -113,14 +113,15 @@ def cmd_estimate(args: argparse.Namespace) -> int:
 
     if args.cores < 1 or args.generations < 1 or args.td_episodes < 1:
         raise SystemExit("kat estimate: --cores, --generations and --td-episodes must be at least 1")
+    profiles = None
     if args.holds_from is not None:
         from kat.hold_profile import read_profiles
 
         try:
-            read_profiles(args.holds_from)  # before the calibration's minutes
+            profiles = read_profiles(args.holds_from)  # before the calibration's minutes
         except ValueError as exc:
             raise SystemExit(f"kat estimate: --holds-from {exc}") from None
-    estimate(args.config, args.cores, args.generations, args.td_episodes, holds_from=args.holds_from)
+    estimate(args.config, args.cores, args.generations, args.td_episodes, profiles=profiles)
     return 0
 
 

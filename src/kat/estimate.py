@@ -40,7 +40,7 @@ from typing import TextIO
 
 import yaml
 
-from kat.hold_profile import HoldProfiles, growth, read_profiles
+from kat.hold_profile import HoldProfiles, growth
 from kat.study import Study
 
 
@@ -290,12 +290,11 @@ def _hms(seconds: float) -> str:
 
 def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episodes: int = 300,
              progress: TextIO | None = sys.stderr, out: TextIO = sys.stdout,
-             holds_from: str | Path | None = None) -> dict:
+             profiles: HoldProfiles | None = None) -> dict:
     """Calibrate on this machine, then print and return the study's predicted cost (NE runs scaled by
-    the hold profiles of the finished runs under ``holds_from``, when given)."""
+    ``profiles``, :func:`kat.hold_profile.read_profiles` of finished runs, when given)."""
     config = yaml.safe_load(Path(config_path).read_text()) or {}
     study = Study.from_config(config)
-    profiles = read_profiles(holds_from) if holds_from is not None else None
     tasks = list(config.get("tasks") or [study.source_task, *study.target_tasks])
     baselines = config.get("baselines") or {}
     policies = list(baselines.get("policies", ["hold", "random", "handcoded"]))
@@ -306,8 +305,8 @@ def estimate(config_path: str | Path, cores: int, generations: int = 3, td_episo
     _say(progress, f"calibration took {cal.seconds:.0f} s")
     jobs = study_jobs(study, cal, tasks, baseline_episodes, profiles)
     if profiles is not None:
-        _say(progress, f"hold profiles from {holds_from} ({sum(profiles.runs.values())} runs); a run's cost "
-                       "in calibrated generations, per method, task and transfer:")
+        _say(progress, f"hold profiles from {profiles.results} ({sum(profiles.runs.values())} runs); a run's "
+                       "cost in calibrated generations, per method, task and transfer:")
         for key, line in _growth_lines(study, cal, profiles):
             _say(progress, f"  {'/'.join(key):<22} {line}")
     kinds = {}

@@ -30,6 +30,7 @@ class HoldProfiles:
 
     holds: dict[Key, np.ndarray]
     runs: dict[Key, int]
+    results: str  # the results directory they were read from
 
     def lookup(self, method: str, task: str, transfer: str) -> tuple[np.ndarray, Key] | None:
         """The profile for a cell: its own (method, task, transfer); else, for a target task, the same
@@ -40,9 +41,12 @@ class HoldProfiles:
         if transfer == "source":
             return None
         want = Task.parse(task)
-        near = [(abs(Task.parse(k[1]).keepers - want.keepers) + abs(Task.parse(k[1]).takers - want.takers),
-                 Task.parse(k[1]).keepers + Task.parse(k[1]).takers, k)
-                for k in self.holds if k[0] == method and k[2] == transfer]
+        near = []
+        for k in self.holds:
+            if k[0] == method and k[2] == transfer:
+                have = Task.parse(k[1])
+                added = abs(have.keepers - want.keepers) + abs(have.takers - want.takers)
+                near.append((added, have.keepers + have.takers, k))
         if not near:
             return None
         key = min(near)[2]
@@ -65,7 +69,7 @@ def read_profiles(results: str | Path) -> HoldProfiles:
         for i, r in enumerate(runs):
             stacked[i, :len(r)] = r
         holds[key] = np.nanmean(stacked, axis=0)  # each generation over the runs that reached it
-    return HoldProfiles(holds, {k: len(v) for k, v in per_key.items()})
+    return HoldProfiles(holds, {k: len(v) for k, v in per_key.items()}, str(results))
 
 
 def growth(profile: np.ndarray, generations: int, calibrated_hold: float) -> float:

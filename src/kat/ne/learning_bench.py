@@ -200,9 +200,12 @@ def plan_from_args(args) -> LearningPlan:
 def main_learning(args) -> int:
     """``python -m kat.bench learning``: run the plan, print the table, optionally save the curves and
     draw them beside Table A.1."""
+    from kat.analysis.figure_catalogue import FORMATS
+
     figure = args.figure
-    if figure and Path(figure).suffix.lstrip(".").lower() not in ("png", "svg"):
-        raise SystemExit(f"kat.bench learning: --figure {figure}: the file must end in .png or .svg")
+    if figure and Path(figure).suffix.lstrip(".").lower() not in FORMATS:
+        raise SystemExit(f"kat.bench learning: --figure {figure}: the file must end in "
+                         + " or ".join(f".{f}" for f in FORMATS))
     if args.from_results:
         try:
             curves = curves_from_results(args.from_results, args.variant)

@@ -15,10 +15,12 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from kat.analysis.data import METHOD_COLOUR, METHOD_LABEL
+from kat.analysis.figure_catalogue import FORMATS
 from kat.analysis.figures import STYLE, TRANSFER_STYLE, save
+from kat.ne.learning_bench import RESULT_TRANSFER
 
-RESULT_TRANSFER = {"with": "bt", "without": "nt"}
-FORMATS = ("png", "svg")
+# the bench names transfer modes "with" / "without"; the figures' line styles are keyed by bt / nt
+STYLE_KEY = {mode: key for key, mode in RESULT_TRANSFER.items()}
 
 
 def learning_figure(curves: pd.DataFrame, table: pd.DataFrame) -> Figure:
@@ -37,7 +39,7 @@ def learning_figure(curves: pd.DataFrame, table: pd.DataFrame) -> Figure:
                 colour = METHOD_COLOUR[method]
                 stats = runs.groupby("generation")["max_performance"].agg(["mean", "std", "count"])
                 ax.plot(stats.index, stats["mean"], color=colour,
-                        linestyle=TRANSFER_STYLE[RESULT_TRANSFER[transfer]], linewidth=1.3)
+                        linestyle=TRANSFER_STYLE[STYLE_KEY[transfer]], linewidth=1.3)
                 ax.fill_between(stats.index, stats["mean"] - stats["std"].fillna(0.0),
                                 stats["mean"] + stats["std"].fillna(0.0), color=colour, alpha=0.12,
                                 linewidth=0)
