@@ -174,3 +174,56 @@ def test_full_input_transfer_maps_inputs_and_outputs(tmp_path):
     assert later.generations["max_objective_s"].iloc[-1] > 0
     with pytest.raises(ValueError, match="smaller task"):
         evolve(RunSpec("neat", "os", "3v2", 4, 1, settings), initial=target, progress=None)
+
+
+def _speciated(settings: NESettings, generations: int = 1):
+    """A neat-python population of ``settings`` after its first speciation (and ``generations`` - 1
+    further ones, on random fitness), with its species set."""
+    import random
+
+    import neat
+
+    config = make_config(settings, genome_section(settings, 13, 3, "sigmoid"))
+    random.seed(3)
+    population = neat.Population(config, seed=3)
+    for genome in population.population.values():
+        for _ in range(6):
+            genome.mutate(config.genome_config)
+    population.species.speciate(config, population.population, 0)
+    return config, population
+
+
+@pytest.mark.parametrize("cap", [False, True])
+def test_species_cap_limits_the_count_and_keeps_every_genome(cap):
+    # a threshold far below the genomes' distances: every genome is its own species without the cap
+    settings = NESettings(pop_size=40, max_species=5, max_species_size=10, compatibility_threshold=0.01,
+                          species_cap=cap)
+    config, population = _speciated(settings)
+    species = population.species
+    assert len(species.species) == (5 if cap else 40)
+    members = [gid for s in species.species.values() for gid in s.members]
+    assert sorted(members) == sorted(population.population)  # each genome in exactly one species
+    assert all(species.genome_to_species[gid] == sid
+               for sid, s in species.species.items() for gid in s.members)
+    if cap:
+        # the dissolved genomes went to the closest of the kept representatives
+        from neat.species import GenomeDistanceCache
+
+        dist = GenomeDistanceCache(config.genome_config)
+        for s in species.species.values():
+            for genome in s.members.values():
+                here = dist(s.representative, genome)
+                assert all(here <= dist(o.representative, genome) for o in species.species.values()) \
+                    or genome.key == s.representative.key
+
+
+def test_species_cap_run_never_exceeds_max_species_and_is_deterministic(tmp_path):
+    loose = SMALL.replace(compatibility_threshold=0.8, threshold_min=0.1)
+    spec = RunSpec("neat", "os", "3v2", 4, 4, loose.replace(species_cap=True))
+    a = evolve(spec, progress=None)
+    assert list(a.generations["species"]) == [4, 4, 4, 4]
+    # the same run without the cap holds 5 species throughout (the threshold alone does not merge them)
+    uncapped = evolve(RunSpec("neat", "os", "3v2", 4, 4, loose), progress=None)
+    assert list(uncapped.generations["species"]) == [5] * 4
+    b = evolve(spec, progress=None)
+    assert a.generations.equals(b.generations)

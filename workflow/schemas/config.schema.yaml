@@ -212,6 +212,10 @@ properties:
         description: default 30
         type: integer
         minimum: 1
+      species_cap:
+        description: 'never more than max_species species (§3.1: a genome that would found one more joins the closest
+          species); false: the threshold alone; default false'
+        type: boolean
       threshold_step:
         description: default 0.3
         type: number

@@ -15,10 +15,47 @@ from pathlib import Path
 import neat
 from neat.config import ConfigParameter, DefaultClassConfig
 from neat.reproduction import DefaultReproduction
+from neat.species import DefaultSpeciesSet, GenomeDistanceCache
 
 from kat.ne.mutation import RELEASED_WEIGHT_KINDS, KatGenome, MutationScheme
 from kat.ne.settings import NESettings
 from kat.policies.activations import register_thesis_activations
+
+
+class CappedSpeciesSet(DefaultSpeciesSet):
+    """DefaultSpeciesSet with an optional limit on the number of species, the text's reading of the
+    maximum (§3.1: "if that limit is exceeded, instead of creating a new species, the compatibility
+    threshold is adjusted"): after neat-python's speciation, the species it founded beyond
+    ``max_species`` (the latest first) are dissolved and each of their genomes joins the species whose
+    representative is closest. ``max_species`` 0 leaves neat-python's speciation as it is (which founds
+    a species for every genome outside the threshold of all representatives)."""
+
+    @classmethod
+    def parse_config(cls, param_dict):
+        params = super().parse_config({k: v for k, v in param_dict.items() if k != "max_species"})
+        return DefaultClassConfig(param_dict, [*params._params, ConfigParameter("max_species", int)],
+                                  cls.__name__)
+
+    def speciate(self, config, population, generation):
+        existing = set(self.species)
+        super().speciate(config, population, generation)
+        cap = self.species_set_config.max_species
+        if cap <= 0 or len(self.species) <= cap:
+            return
+        founded = sorted(sid for sid in self.species if sid not in existing)
+        room = max(0, cap - (len(self.species) - len(founded)))
+        dissolved = founded[room:]
+        kept = [sid for sid in sorted(self.species) if sid not in set(dissolved)]
+        distances = GenomeDistanceCache(config.genome_config)
+        joined: dict[int, dict] = {sid: dict(self.species[sid].members) for sid in kept}
+        for sid in dissolved:
+            for gid, genome in sorted(self.species.pop(sid).members.items()):
+                # the closest representative; ties go to the oldest species (the lowest id)
+                home = min(kept, key=lambda k: (distances(self.species[k].representative, genome), k))
+                joined[home][gid] = genome
+                self.genome_to_species[gid] = home
+        for sid in kept:
+            self.species[sid].update(self.species[sid].representative, joined[sid])
 
 
 class CappedReproduction(DefaultReproduction):
@@ -118,7 +155,10 @@ def config_sections(settings: NESettings, genome: dict) -> dict[str, dict]:
             "no_fitness_termination": True,
         },
         KatGenome.__name__: genome,  # neat-python reads the section named after the genome class
-        "DefaultSpeciesSet": {"compatibility_threshold": settings.compatibility_threshold},
+        CappedSpeciesSet.__name__: {
+            "compatibility_threshold": settings.compatibility_threshold,
+            "max_species": settings.max_species if settings.species_cap else 0,
+        },
         "DefaultStagnation": {
             "species_fitness_func": "max",
             "max_stagnation": settings.max_stagnation,
@@ -177,7 +217,7 @@ def make_config(settings: NESettings, genome: dict, mutation: MutationScheme | N
     with tempfile.TemporaryDirectory() as tmp:
         path = write_config_file(sections, Path(tmp) / "neat.ini")
         config = neat.Config(
-            KatGenome, CappedReproduction, neat.DefaultSpeciesSet, neat.DefaultStagnation, str(path)
+            KatGenome, CappedReproduction, CappedSpeciesSet, neat.DefaultStagnation, str(path)
         )
     register_thesis_activations(config.genome_config)
     config.genome_config.kat_mutation = mutation or MutationScheme()

@@ -65,6 +65,8 @@ NE_RULES: dict[str, Rule] = {
     "compatibility_weight_coefficient": NON_NEGATIVE,
     "max_species": COUNT,
     "max_species_size": COUNT,
+    "species_cap": BOOLEAN.about("never more than max_species species (§3.1: a genome that would found "
+                                 "one more joins the closest species); false: the threshold alone"),
     "threshold_step": POSITIVE,
     "threshold_min": POSITIVE,
     "max_stagnation": COUNT,
@@ -153,6 +155,9 @@ class NESettings:
     compatibility_weight_coefficient: float = 0.4
     max_species: int = 10
     max_species_size: int = 30
+    # the text's hard limit: a genome that would found a species beyond max_species joins the closest
+    # one (kat.ne.neat_config.CappedSpeciesSet); off, only the threshold steers the count (it can swing)
+    species_cap: bool = False
     threshold_step: float = 0.3
     threshold_min: float = 0.3
     max_stagnation: int = 15
