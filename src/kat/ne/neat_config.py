@@ -44,11 +44,11 @@ class CappedSpeciesSet(DefaultSpeciesSet):
             return
         founded = sorted(sid for sid in self.species if sid not in existing)
         room = max(0, cap - (len(self.species) - len(founded)))
-        dissolved = founded[room:]
-        kept = [sid for sid in sorted(self.species) if sid not in set(dissolved)]
+        dissolved = set(founded[room:])
+        kept = [sid for sid in sorted(self.species) if sid not in dissolved]
         distances = GenomeDistanceCache(config.genome_config)
         joined: dict[int, dict] = {sid: dict(self.species[sid].members) for sid in kept}
-        for sid in dissolved:
+        for sid in sorted(dissolved):
             for gid, genome in sorted(self.species.pop(sid).members.items()):
                 # the closest representative; ties go to the oldest species (the lowest id)
                 home = min(kept, key=lambda k: (distances(self.species[k].representative, genome), k))
