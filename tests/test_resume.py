@@ -151,3 +151,14 @@ def test_checkpoint_interval():
     assert not Checkpoint(Path("unused"), 0).due(5, 10)
     with pytest.raises(ValueError, match="checkpoint interval"):
         Checkpoint(Path("unused"), -1)
+
+
+def test_clearing_a_checkpoint_removes_the_copy_a_killed_save_left_behind(tmp_path):
+    checkpoint = Checkpoint(tmp_path / "checkpoint.pkl", 1)
+    checkpoint.save("k", {"x": 1})
+    # what atomic_path leaves when the process is killed between mkstemp and the rename
+    (tmp_path / ".checkpoint.pkl.ab12cd.tmp").write_bytes(b"")
+    (tmp_path / ".log.parquet.ef34gh.tmp").write_bytes(b"")  # another artifact's: not the checkpoint's
+    assert checkpoint.load("k") == {"x": 1}
+    checkpoint.clear()
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".log.parquet.ef34gh.tmp"]

@@ -67,4 +67,8 @@ class Checkpoint:
         return saved["state"]
 
     def clear(self) -> None:
+        """Remove the checkpoint, and any half-written copy a run killed during ``save`` left behind
+        (atomic_path's temporary files: a run directory holds one run, so no other writer owns them)."""
         self.path.unlink(missing_ok=True)
+        for stale in self.path.parent.glob(f".{self.path.name}.*.tmp"):
+            stale.unlink(missing_ok=True)
