@@ -22,6 +22,13 @@ from kat.ne.settings import NESettings
 from kat.policies.activations import register_thesis_activations
 
 
+def _with_int_key(parse_config, param_dict: dict, key: str, name: str) -> DefaultClassConfig:
+    """neat-python's own parameters of a config section (``parse_config`` without ``key``), then the
+    integer ``key`` kat adds to that section."""
+    params = parse_config({k: v for k, v in param_dict.items() if k != key})
+    return DefaultClassConfig(param_dict, [*params._params, ConfigParameter(key, int)], name)
+
+
 class CappedSpeciesSet(DefaultSpeciesSet):
     """DefaultSpeciesSet with an optional limit on the number of species, the text's reading of the
     maximum (§3.1: "if that limit is exceeded, instead of creating a new species, the compatibility
@@ -32,9 +39,7 @@ class CappedSpeciesSet(DefaultSpeciesSet):
 
     @classmethod
     def parse_config(cls, param_dict):
-        params = super().parse_config({k: v for k, v in param_dict.items() if k != "max_species"})
-        return DefaultClassConfig(param_dict, [*params._params, ConfigParameter("max_species", int)],
-                                  cls.__name__)
+        return _with_int_key(super().parse_config, param_dict, "max_species", cls.__name__)
 
     def speciate(self, config, population, generation):
         existing = set(self.species)
@@ -65,9 +70,7 @@ class CappedReproduction(DefaultReproduction):
     @classmethod
     def parse_config(cls, param_dict):
         # neat-python's own parameters (elitism, survival_threshold, min_species_size), then the cap
-        params = super().parse_config({k: v for k, v in param_dict.items() if k != "max_species_size"})
-        return DefaultClassConfig(param_dict, [*params._params, ConfigParameter("max_species_size", int)],
-                                  cls.__name__)
+        return _with_int_key(super().parse_config, param_dict, "max_species_size", cls.__name__)
 
     def _adjust_spawn_exact(self, spawn_amounts, pop_size, min_species_size):
         spawn = super()._adjust_spawn_exact(spawn_amounts, pop_size, min_species_size)
