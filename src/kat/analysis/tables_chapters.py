@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
 import numpy as np
@@ -30,19 +30,22 @@ def _tasks_labels(tasks) -> dict[str, str]:
     return {t: task_label(t) for t in tasks}
 
 
-def table_a1(data: StudyData) -> Table:
-    perf = measures.ne_task_performance(data)
-    rows, records = [], []
+def _transfer_cells(data: StudyData, frame: pd.DataFrame) -> Iterator[tuple[str, pd.DataFrame]]:
+    """The rows of A.1 and Q.1: ("variant/method/transfer", that cell's rows of ``frame``), variant by
+    variant, transfer (BT) before none (NBT), the methods in the study's order."""
     for variant in data.variants:
         for transfer in ("bt", "nt"):
             for method in data.methods:
-                key = f"{variant}/{method}/{transfer}"
-                rows.append(key)
-                sel = perf[(perf.variant == variant) & (perf.method == method) & (perf.transfer == transfer)]
-                for task in data.tasks:
-                    records.append(
-                        {"row": key, "column": task, **_mean_sd(sel.loc[sel.task == task, "performance"])}
-                    )
+                cell = (frame.variant == variant) & (frame.method == method) & (frame.transfer == transfer)
+                yield f"{variant}/{method}/{transfer}", frame[cell]
+
+
+def table_a1(data: StudyData) -> Table:
+    rows, records = [], []
+    for key, sel in _transfer_cells(data, measures.ne_task_performance(data)):
+        rows.append(key)
+        for task in data.tasks:
+            records.append({"row": key, "column": task, **_mean_sd(sel.loc[sel.task == task, "performance"])})
     return Table(
         "A.1",
         "Normalised task performance (mean ± sd over runs)",
@@ -320,16 +323,11 @@ def table_q_1(data: StudyData) -> Table:
     qd = measures.ne_qd(data)
     columns = [f"{m}/{t}" for m in QD_MEASURES for t in data.tasks]
     rows, records = [], []
-    for variant in data.variants:
-        for transfer in ("bt", "nt"):
-            for method in data.methods:
-                key = f"{variant}/{method}/{transfer}"
-                rows.append(key)
-                sel = qd[(qd.variant == variant) & (qd.method == method) & (qd.transfer == transfer)]
-                for column in columns:
-                    measure, task = column.split("/")
-                    records.append({"row": key, "column": column,
-                                    **_mean_sd(sel.loc[sel.task == task, measure])})
+    for key, sel in _transfer_cells(data, qd):
+        rows.append(key)
+        for column in columns:
+            measure, task = column.split("/")
+            records.append({"row": key, "column": column, **_mean_sd(sel.loc[sel.task == task, measure])})
     labels = {f"{m}/{t}": f"{name} {task_label(t)}" for m, name in QD_MEASURES.items() for t in data.tasks}
     return Table(
         "Q.1",
