@@ -24,9 +24,9 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/replays.smk"
 
 
-# The job server (docs/guide.md, "The job server"; docs/reliability.md): on a local run, the ne_run, td_run and
-# baselines jobs hand their work to a warm `kat serve` that forks per job, instead of each paying an
-# interpreter, kat's imports and numba's set-up. Under SLURM (the slurm executor, or Snakemake inside an
+# The job server (docs/guide.md, "The job server"; docs/reliability.md): on a local run, every script job
+# (runs, baselines, aggregate, analysis, replays) hands its work to a warm `kat serve` that forks per job,
+# instead of each paying an interpreter, kat's, pandas' and matplotlib's imports and numba's set-up. Under SLURM (the slurm executor, or Snakemake inside an
 # allocation) and with KAT_JOB_SERVER=0 every job runs in-process; the outputs are the same bytes either way.
 JOB_SERVER = {}
 

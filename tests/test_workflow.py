@@ -223,6 +223,28 @@ def test_tiny_study_beyond_the_thesis(tmp_path):
     assert "HyperNEAT evolves better keepaway teams than NEAT" in claims  # the thesis's claims, on ONS
 
 
+def test_every_script_job_ran_on_the_job_server_and_gives_the_bytes_it_gives_in_process(tiny_study,
+                                                                                        tmp_path):
+    """The tiny study's script jobs (runs, baselines, aggregate, tables, figures, claims, replays) all ran
+    in forks of the job server; rerun without it (KAT_JOB_SERVER=0), an analysis job of each kind writes
+    the same bytes."""
+    served = (tiny_study / ".snakemake" / "kat-serve.log").read_text()
+    # 24 NE + 12 TD runs, 1 baselines, 1 aggregate, 18 tables, 13 figures, the claims, 4 replays
+    assert len(re.findall(r"job \d+: exit status 0", served)) == 74, served[-2000:]
+    work = tmp_path / "alone"
+    shutil.copytree(tiny_study / "results", work / "results")
+    outputs = ["results/tables/table_A_1.csv", "results/figures/figure_4_3.png", "results/report/claims.md",
+               "results/replays/replay_neat_4v3.gif", "results/aggregate/runs.parquet"]
+    proc = snakemake(work, "--cores", "2", "--allowed-rules", "aggregate", "analysis_table",
+                     "analysis_figure", "analysis_claims", "replay", "-f", *outputs, config=TINY,
+                     env={**os.environ, "KAT_JOB_SERVER": "0"})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert not (work / ".snakemake" / "kat-serve.log").exists()
+    ours, theirs = _artifacts(work / "results"), _artifacts(tiny_study / "results")
+    assert sorted(ours) == sorted(theirs)
+    assert [name for name in ours if ours[name] != theirs[name]] == []
+
+
 def test_the_snakemake_report_collects_tables_figures_and_claims(tiny_study):
     proc = snakemake(tiny_study, "--report", "results/report.html", config=TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]

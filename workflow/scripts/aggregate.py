@@ -1,6 +1,12 @@
 """Snakemake adapter: gather every run into results/aggregate (logic in kat.study.aggregate), reading exactly
 the declared inputs (every artifact it reads), which its provenance records."""
 
+from kat.serve.client import hand_off
+
+# on a warm job server (`kat serve`, started by the Snakefile) this script runs in a fork of it, with the
+# analysis libraries already imported, and this process exits here with the job's status
+hand_off()
+
 import time
 from pathlib import Path
 

@@ -1,5 +1,11 @@
 """Snakemake adapter: one figure as PNG and SVG (logic in kat.analysis.figures)."""
 
+from kat.serve.client import hand_off
+
+# on a warm job server (`kat serve`, started by the Snakefile) this script runs in a fork of it, with the
+# analysis libraries already imported, and this process exits here with the job's status
+hand_off()
+
 import time
 from pathlib import Path
 

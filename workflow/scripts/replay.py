@@ -1,6 +1,12 @@
 """Snakemake adapter: replay the champion of the best variant of one method in one task
 (selection in kat.replay.select, rendering in kat.replay)."""
 
+from kat.serve.client import hand_off
+
+# on a warm job server (`kat serve`, started by the Snakefile) this script runs in a fork of it, with the
+# analysis libraries already imported, and this process exits here with the job's status
+hand_off()
+
 import json
 import time
 from pathlib import Path

@@ -17,7 +17,8 @@ def _yaml(path: Path) -> dict:
     return yaml.safe_load(path.read_text()) or {}
 
 
-# the rules whose scripts hand their job to the job server (workflow/scripts/*: hand_off())
+# the run rules, whose jobs' fixed cost this benchmark measures; the aggregate, analysis and replay jobs
+# hand off too (workflow/scripts/*: hand_off()), saving their pandas/matplotlib imports besides
 SERVED_RULES = ("ne_run", "td_run", "baselines")
 
 

@@ -11,10 +11,12 @@ import importlib
 import os
 import sys
 
-# what the handed-off jobs import (workflow/scripts/ne_run.py, td_run.py, baselines.py) and the modules
-# Snakemake's script preamble unpickles its object with
+# what the handed-off jobs import (workflow/scripts/*.py: the runs and baselines; the aggregate, the tables,
+# figures, claims and replays, whose pandas, scipy and matplotlib imports cost more than most of their
+# jobs) and the modules Snakemake's script preamble unpickles its object with
 PRELOAD = ("kat.vocabulary", "kat.audit.provenance", "kat.ne.run", "kat.td.run", "kat.policies", "kat.sim",
-           "kat.io", "snakemake.iocontainers", "snakemake.logging", "snakemake.io")
+           "kat.io", "kat.study.aggregate", "kat.analysis.catalogue", "kat.analysis.figures", "kat.replay",
+           "kat.replay.select", "snakemake.iocontainers", "snakemake.logging", "snakemake.io")
 
 
 def preload() -> int:
