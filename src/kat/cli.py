@@ -238,6 +238,45 @@ def cmd_publish(args: argparse.Namespace) -> int:
     return 0
 
 
+def _named_report(text: str) -> tuple[str, Path]:
+    name, sep, path = text.partition("=")
+    if not sep or not name or not path:
+        raise argparse.ArgumentTypeError(f"{text!r}: give NAME=PATH, e.g. released=results/report/claims.csv")
+    if not Path(path).is_file():
+        raise argparse.ArgumentTypeError(f"{name}: no claims report at {path}")
+    return name, Path(path)
+
+
+def add_compare_claims_parser(sub) -> None:
+    """Register ``kat compare-claims NAME=CLAIMS.CSV NAME=CLAIMS.CSV ... --out STEM``."""
+    cmd = sub.add_parser("compare-claims", help="several studies' claims reports side by side: each claim's "
+                                                "verdicts and effect per study, and which change")
+    cmd.add_argument("reports", nargs="+", type=_named_report, metavar="NAME=CLAIMS.CSV",
+                     help="a study's name and its report/claims.csv (two or more)")
+    cmd.add_argument("--out", required=True, help="writes OUT.md and OUT.csv")
+    cmd.add_argument("--title", default="The claims side by side", help="the Markdown's heading")
+    cmd.add_argument("--context", default="", help="a paragraph under the heading (what the studies are)")
+    cmd.set_defaults(func=cmd_compare_claims)
+
+
+def cmd_compare_claims(args: argparse.Namespace) -> int:
+    """Write the side-by-side table (kat.analysis.claims_compare)."""
+    from kat.analysis.claims_compare import write_comparison
+
+    reports = dict(args.reports)
+    if len(reports) < 2:
+        print("kat compare-claims: give two or more reports with different names", file=sys.stderr)
+        return 2
+    try:
+        written = write_comparison(reports, Path(args.out), args.title, args.context)
+    except ValueError as err:
+        print(f"kat compare-claims: {err}", file=sys.stderr)
+        return 1
+    for path in written:
+        print(path)
+    return 0
+
+
 def add_verify_parser(sub) -> None:
     """Register ``kat verify RESULTS_DIR [--config CONFIG] [--json]``."""
     cmd = sub.add_parser("verify", help="check every artifact against the sha256 in its sidecar; "
@@ -310,6 +349,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_provenance_parser(sub)
     add_verify_parser(sub)
     add_publish_parser(sub)
+    add_compare_claims_parser(sub)
     add_cells_parser(sub)
     add_estimate_parser(sub)
     add_analyse_parser(sub)

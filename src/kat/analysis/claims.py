@@ -690,7 +690,8 @@ def claims_table(claims: list[Claim]) -> pd.DataFrame:
         cells = c.evidence.assign(scope="cell", cells=1, runs_a=c.evidence["n_a"], runs_b=c.evidence["n_b"])
         frames.append(
             pd.concat([cells, c.pooled], ignore_index=True).assign(
-                claim=c.id, verdict=c.verdict, unit=c.unit, claim_interval_verdict=c.interval_verdict
+                claim=c.id, verdict=c.verdict, unit=c.unit, claim_interval_verdict=c.interval_verdict,
+                statement=c.statement,
             )
         )
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()

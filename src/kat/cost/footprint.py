@@ -107,7 +107,8 @@ AGGREGATE_SIDECAR = (1_357, 201.2)
 # most rows; frames of a replay are capped at 100)
 TABLE_CSV, TABLE_MD, TABLES_INDEX = 15_730, 9_336, 9_336
 FIGURE = {"png": 551_605, "svg": 401_897}
-CLAIMS = {"claims.md": 106_770, "claims.csv": 236_409}
+# (claims.csv: 236,409 B measured, plus the statement column added since: 652 rows x ~61 B)
+CLAIMS = {"claims.md": 106_770, "claims.csv": 276_200}
 REPLAY = {"gif": 256_234, "png": 42_602, "json": 394}
 # a job's benchmark (.tsv) and a log of any other job: the largest (default: 138 and 379 B)
 BENCHMARK, OTHER_LOG = 138, 379
