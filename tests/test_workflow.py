@@ -64,16 +64,15 @@ def test_levels_config_plans_only_its_ne_runs(tmp_path):
 
 
 def test_thesis_config_plans_the_whole_study_on_slurm(tmp_path):
-    pytest.importorskip("snakemake_executor_plugin_slurm")
-    proc = snakemake(tmp_path, "-n", "--profile", str(ROOT / "profiles" / "slurm"), "all",
-                     config=ROOT / "config" / "thesis.yaml")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
-                             **ANALYSIS, **REPLAYS}
+    """Through profiles/slurm where the slurm executor is installed (its resources, groups and checks
+    parsed for 2,700 jobs), else on local cores: the DAG is the same, and one plan of it costs a minute."""
+    try:
+        import snakemake_executor_plugin_slurm  # noqa: F401
 
-
-def test_thesis_config_plans_the_whole_study(tmp_path):
-    proc = snakemake(tmp_path, "-n", "--cores", "2", "all", config=ROOT / "config" / "thesis.yaml")
+        how = ["--profile", str(ROOT / "profiles" / "slurm")]
+    except ImportError:
+        how = ["--cores", "2"]
+    proc = snakemake(tmp_path, "-n", *how, "all", config=ROOT / "config" / "thesis.yaml")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert planned(proc) == {"all": 1, "aggregate": 1, "baselines": 6, "ne_run": 2200, "td_run": 440,
                              **ANALYSIS, **REPLAYS}
