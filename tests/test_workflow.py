@@ -193,7 +193,8 @@ def test_tiny_study_beyond_the_thesis(tmp_path):
     results = tmp_path / "results"
     runs = pd.read_parquet(results / "aggregate" / "runs.parquet")
     ne = runs[runs["kind"] == "ne"]
-    assert len(ne) == 2 * 4 * 2 * 3 and set(ne["variant"]) == {"ons", "aons", "nslc", "me"}
+    # one seed: 2 methods x 4 searches x (source + bt + nt)
+    assert len(ne) == 2 * 4 * 3 and set(ne["variant"]) == {"ons", "aons", "nslc", "me"}
     progress = pd.read_parquet(results / "aggregate" / "ne_progress.parquet")
     rho = progress.groupby("variant")["rho"]
     assert (rho.min()["ons"], rho.max()["ons"]) == (0.6, 0.6) and progress.loc[

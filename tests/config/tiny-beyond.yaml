@@ -4,7 +4,7 @@ tasks: [3v2]
 study:
   source_task: 3v2
   target_tasks: [4v3]
-  seeds: 2
+  seeds: 1
   ne_methods: [neat, hyperneat]
   ne_variants: [ons, aons, nslc, me]
   td_algorithms: [q]
