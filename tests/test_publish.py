@@ -2,16 +2,28 @@
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
+from kat.analysis import catalogue, claims
+from kat.analysis.data import StudyData
 from kat.audit.provenance import chain, record_outputs, summary
-from kat.audit.publish import MANIFEST, check_published, evidence_selection, manifest_chain, publish
+from kat.audit.publish import (
+    AGGREGATE_DATA,
+    MANIFEST,
+    check_published,
+    evidence_selection,
+    manifest_chain,
+    publish,
+)
 from kat.cli import main
 
-PUBLISHED_EVIDENCE = Path(__file__).resolve().parent.parent / "docs" / "results" / "evidence"
+PUBLISHED = Path(__file__).resolve().parent.parent / "docs" / "results"
+PUBLISHED_EVIDENCE = PUBLISHED / "evidence"
 
 
 def _study(tmp_path: Path, monkeypatch) -> Path:
@@ -121,3 +133,42 @@ def test_the_published_claims_report_resolves_to_its_runs_configs_and_commit(cap
     seeds = {n.seed for n in runs}
     assert len(seeds) == manifest["config"]["study"]["seeds"] >= 10  # the issue's floor per cell
     assert all(n.commit and not n.dirty and n.config for n in runs)
+
+
+def test_publish_with_data_adds_the_aggregate_datasets(tmp_path, monkeypatch):
+    results = _study(tmp_path, monkeypatch)
+    runs = [str(p.relative_to(tmp_path)) for p in (results / "runs").rglob("generations.parquet")]
+    others = [Path("results") / name for name in AGGREGATE_DATA if name != "aggregate/runs.parquet"]
+    for path in others:
+        path.write_bytes(path.name.encode())
+    record_outputs(others, "aggregate", {}, {"study": {"seeds": 2}}, runs, 0.0, 1.0)
+    out = tmp_path / "docs" / "pub"
+    assert main(["publish", str(results), str(out), "--command", "snakemake all", "--files", *FILES,
+                 "--data"]) == 0
+    files = json.loads((out / MANIFEST).read_text())["files"]
+    assert set(files) == {*FILES, *AGGREGATE_DATA}
+    assert summary(manifest_chain(out / "aggregate" / "ne_final.parquet"))["runs"] == 2
+    assert check_published(out) == []
+
+
+PUBLISHED_WITH_DATA = sorted(
+    manifest.parent for manifest in PUBLISHED.rglob(MANIFEST)
+    if "aggregate/runs.parquet" in json.loads(manifest.read_text())["files"]
+)
+
+
+@pytest.mark.parametrize("publication", PUBLISHED_WITH_DATA,
+                         ids=[str(p.relative_to(PUBLISHED)) for p in PUBLISHED_WITH_DATA])
+def test_a_publication_with_data_reanalyses_to_its_claims_and_table_a1(publication, tmp_path):
+    """From the published Parquet alone: every claim's comparisons (effects, intervals, p, d, both
+    verdicts) and Table A.1 come out as published."""
+    data = StudyData.load(publication / "aggregate")
+    recomputed = claims.claims_table(claims.evaluate_claims(data))
+    published_claims = pd.read_csv(publication / "report" / "claims.csv")
+    columns = ["claim", "comparison", "scope", "effect", "ci_low", "ci_high", "p", "d", "verdict",
+               "interval_verdict", "claim_interval_verdict"]
+    pd.testing.assert_frame_equal(
+        pd.read_csv(io.StringIO(recomputed.to_csv(index=False)))[columns], published_claims[columns])
+    written = catalogue.write_table_files(data, "A.1", tmp_path)
+    table = next(p for p in written if p.name == "table_A_1.csv")
+    assert table.read_text() == (publication / "tables" / "table_A_1.csv").read_text()

@@ -220,17 +220,22 @@ def add_publish_parser(sub) -> None:
                      help="the study's config file (recorded with its digest)")
     cmd.add_argument("--wall-seconds", type=float, help="the study's wall time (recorded)")
     cmd.add_argument("--files", nargs="+", help="paths under RESULTS_DIR (default: the evidence selection)")
+    cmd.add_argument("--data", action="store_true",
+                     help="also the aggregate Parquet datasets (the per-run data; kat analyse reads them)")
     cmd.set_defaults(func=cmd_publish)
 
 
 def cmd_publish(args: argparse.Namespace) -> int:
     """Publish (kat.audit.publish.publish); 1 with the problems listed when the chains are incomplete."""
-    from kat.audit.publish import publish
+    from kat.audit.publish import AGGREGATE_DATA, evidence_selection, publish
 
     config = yaml.safe_load(Path(args.config).read_text()) if args.config else None
+    files = args.files or evidence_selection()
+    if args.data:
+        files = [*files, *(f for f in AGGREGATE_DATA if f not in files)]
     try:
         path = publish(args.results, args.out, command=args.command, config=config,
-                       wall_seconds=args.wall_seconds, files=args.files)
+                       wall_seconds=args.wall_seconds, files=files)
     except ValueError as err:
         print(f"kat publish: {err}", file=sys.stderr)
         return 1

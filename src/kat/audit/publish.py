@@ -46,6 +46,11 @@ def evidence_selection(tables=EVIDENCE_TABLES, figures=EVIDENCE_FIGURES) -> list
     return files
 
 
+# the per-run data behind every verdict (results/aggregate): a publication with them can be reanalysed
+AGGREGATE_DATA = ("aggregate/runs.parquet", "aggregate/ne_progress.parquet", "aggregate/ne_final.parquet",
+                  "aggregate/td_progress.parquet")
+
+
 def machine() -> dict:
     """The machine a study ran on, as far as it matters for its timings."""
     return {"system": platform.system(), "machine": platform.machine(), "processor": platform.processor(),
