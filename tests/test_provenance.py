@@ -64,7 +64,7 @@ def test_sidecar_holds_every_required_field(workdir):
     assert side["rule"] == "ne_source" and side["cell"] == RUN_CELLS[0]
     assert side["config"] == {"generations": 3, "seed": 1}
     assert side["kat_version"] == kat.__version__ and side["kat_source_sha256"] == source_hash()
-    assert side["git_commit"] is None and side["git_dirty"] is None
+    assert (side["git_commit"], side["git_dirty"]) == prov.code_git_state()  # kat's checkout, not the cwd
     assert set(side["packages"]) == set(prov.PACKAGES) and side["packages"]["pandas"] == pd.__version__
     assert side["inputs"] == [{"path": "config.yaml", "sha256": prov.sha256_file("config.yaml")}]
     assert side["output"] == run and side["output_sha256"] == prov.sha256_file(run)
@@ -88,17 +88,29 @@ def test_parquet_is_byte_identical_across_reruns_at_different_times(workdir, mon
     assert first_side["start"] != second_side["start"] and first_side["end"].startswith("1970-01-01T00:16:41")
 
 
-def test_commit_and_dirty_flag_come_from_the_working_directory(workdir):
+def test_git_state_reads_the_checkout_holding_a_directory(workdir):
     git(workdir, "init", "-q")
     (workdir / "code.py").write_text("x = 1\n")
     git(workdir, "add", "code.py")
     git(workdir, "commit", "-q", "-m", "first")
     head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=workdir, capture_output=True, text=True).stdout
-    clean = prov.stable_record("r", {}, {}, [])
-    assert clean["git_commit"] == head.strip() and clean["git_dirty"] is False
+    assert prov.git_state(workdir) == (head.strip(), False)
     (workdir / "code.py").write_text("x = 2\n")
-    assert prov.stable_record("r", {}, {}, [])["git_dirty"] is True
+    assert prov.git_state(workdir) == (head.strip(), True)
     assert prov.git_state(workdir.parent)[0] is None  # outside the checkout
+
+
+def test_the_commit_recorded_is_the_codes_wherever_the_working_directory_is(workdir):
+    """A workflow run with ``-d`` outside the repository (or in another one) still names the commit of
+    the kat that ran, as the claims report does (the Snakefile's checkout)."""
+    git(workdir, "init", "-q")
+    (workdir / "other.py").write_text("y = 1\n")
+    git(workdir, "add", "other.py")
+    git(workdir, "commit", "-q", "-m", "another repository")
+    record = prov.stable_record("r", {}, {}, [])
+    assert (record["git_commit"], record["git_dirty"]) == prov.code_git_state()
+    assert record["git_commit"] != prov.git_state(workdir)[0]
+    assert prov.code_git_state() == prov.git_state(Path(kat.__file__).resolve().parent)
 
 
 def test_no_sidecar_when_the_body_raises(workdir):
@@ -137,7 +149,13 @@ def test_chain_follows_two_levels_to_every_run_and_seed(workdir):
     assert all(n.flags == [] for n in tree.walk())
     summary = prov.summary(tree)
     assert summary["runs"] == 2 and summary["seeds"] == [1, 2] and summary["problems"] == 0
-    assert summary["commits"] == ["no git"] and summary["configs"] == 4
+    assert summary["commits"] == [code_commit_label()] and summary["configs"] == 4
+
+
+def code_commit_label() -> str:
+    """How the tree names the commit of the kat that runs these tests."""
+    commit, dirty = prov.code_git_state()
+    return "no git" if commit is None else commit[:10] + ("+dirty" if dirty else "")
 
 
 def test_chain_resolves_recorded_paths_against_root(workdir, monkeypatch):
@@ -160,7 +178,7 @@ def test_cli_prints_the_tree_and_exits_1_on_a_mismatch(workdir, capsys):
     assert run_cli([paths["table"]]) == 0
     text = capsys.readouterr().out
     for part in [paths["aggregate"], *paths["runs"], "rule ne_source", "seed 1", "seed 2", "method=neat",
-                 "commit no git", "2 runs; seeds 1, 2", "0 problems"]:
+                 f"commit {code_commit_label()}", "2 runs; seeds 1, 2", "0 problems"]:
         assert part in text
     assert run_cli([paths["table"], "--json"]) == 0
     data = json.loads(capsys.readouterr().out)

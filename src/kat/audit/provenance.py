@@ -13,7 +13,9 @@ bytes of the rerun artifacts, which is honest, since they now come from differen
 
 Paths in records are as the workflow gave them, i.e. relative to the workflow's working directory (or
 absolute); :func:`chain` resolves them against ``root`` (default: the current
-directory). The git state is read in the same directory.
+directory). The git state is that of the checkout the running kat package was imported from (the code
+that made the artifact), wherever the workflow's working directory is (``snakemake -d``); a kat installed
+from a wheel records none, and its source hash still names the code.
 """
 
 from __future__ import annotations
@@ -88,6 +90,11 @@ def git_state(directory: PathLike | None = None) -> tuple[str | None, bool | Non
         return None, None
 
 
+def code_git_state() -> tuple[str | None, bool | None]:
+    """(HEAD commit, dirty) of the checkout holding the imported kat package; (None, None) outside git."""
+    return git_state(Path(kat.__file__).resolve().parent)
+
+
 def package_versions() -> dict[str, str | None]:
     """Installed versions of the key packages (None when one is not installed)."""
     versions: dict[str, str | None] = {}
@@ -116,7 +123,7 @@ def stable_record(rule: str, cell: dict, config: dict, inputs: list[PathLike], *
     the sha256 of the code the outputs depend on (a workflow rule's ``kat_source`` param, the kat
     modules its script imports; default: every module of the package)."""
     base = Path(root) if root is not None else Path.cwd()
-    commit, dirty = git_state(base)
+    commit, dirty = code_git_state()
     return _canonical({
         "format": FORMAT,
         "rule": rule,
