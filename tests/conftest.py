@@ -41,11 +41,25 @@ def _group(item: pytest.Item) -> str:
     return name
 
 
+# Groups that never call a compiled kernel (the analysis on synthetic studies), a minute or more each:
+# one worker starts with them while the other's first workflow compiles the kernels on a cold cache
+# (about 2 minutes, which every workflow started meanwhile would only wait for).
+WHILE_THE_KERNELS_COMPILE = ("test_analysis_claims.py", "test_analysis_figures.py")
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Mark every test with its group (``--dist loadgroup``) and start the groups that hold ``slow``
     tests first, those with the most of them (test_workflow.py's two) earliest, so that the last group to
-    finish is a short one; the order is otherwise the files'. No list to keep: the markers say it."""
+    finish is a short one; the order is otherwise the files'. xdist hands each of the two workers two
+    groups at the start (the 1st and 3rd, the 2nd and 4th), so the 2nd and 4th places go to
+    :data:`WHILE_THE_KERNELS_COMPILE`."""
     slow = Counter(_group(item) for item in items if item.get_closest_marker("slow"))
     for item in items:
         item.add_marker(pytest.mark.xdist_group(_group(item)))
-    items.sort(key=lambda item: -slow[_group(item)])  # stable: file order among equals
+    order = sorted(dict.fromkeys(_group(item) for item in items), key=lambda g: -slow[g])  # stable
+    for place, group in zip((1, 3), WHILE_THE_KERNELS_COMPILE):
+        if group in order and len(order) > place:
+            order.remove(group)
+            order.insert(place, group)
+    rank = {group: i for i, group in enumerate(order)}
+    items.sort(key=lambda item: rank[_group(item)])
