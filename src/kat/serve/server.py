@@ -205,7 +205,8 @@ class Server:
         self.log(f"job {pid}: {' '.join(request['argv'])}")
         try:
             protocol.send(conn, {"accepted": True, "pid": pid})
-        except OSError:  # the client is gone already: so is its job
+        except OSError:  # the client is gone already (killed as soon as its job printed): so is its job
+            self.log(f"job {pid}: its client went away before the job was confirmed, killing it")
             self._kill(pid)
             self._forget(pid)
 
