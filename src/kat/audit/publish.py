@@ -20,6 +20,7 @@ import shutil
 import time
 from pathlib import Path
 
+from kat.analysis.data import DATASET_FILES
 from kat.audit.provenance import HashCache, Node, chain, config_digest, git_state, sha256_file
 from kat.io import atomic_path
 
@@ -47,8 +48,7 @@ def evidence_selection(tables=EVIDENCE_TABLES, figures=EVIDENCE_FIGURES) -> list
 
 
 # the per-run data behind every verdict (results/aggregate): a publication with them can be reanalysed
-AGGREGATE_DATA = ("aggregate/runs.parquet", "aggregate/ne_progress.parquet", "aggregate/ne_final.parquet",
-                  "aggregate/td_progress.parquet")
+AGGREGATE_DATA = tuple(f"aggregate/{name}" for name in DATASET_FILES.values())
 
 
 def machine() -> dict:
