@@ -48,10 +48,22 @@ def user_profile(where: Path, extra: str = "") -> Path:
     return where
 
 
+def snakemake_cmd(workdir: Path, *args: str, config: Path) -> list[str]:
+    return [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir), *args,
+            "--configfile", str(config)]
+
+
 def snakemake(workdir: Path, *args: str, config: Path, timeout: int = 1800) -> subprocess.CompletedProcess:
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(workdir), *args,
-           "--configfile", str(config)]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    return subprocess.run(snakemake_cmd(workdir, *args, config=config), capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT)
+
+
+def started(workdir: Path, *args: str, config: Path, out: Path) -> subprocess.Popen:
+    """A workflow started in the background, its output to the file ``out`` (a pipe nobody reads while
+    the test waits on something else could fill and stall it)."""
+    with out.open("w") as sink:
+        return subprocess.Popen(snakemake_cmd(workdir, *args, config=config), stdout=sink,
+                                stderr=subprocess.STDOUT, cwd=ROOT)
 
 
 def fault_config(tmp: Path) -> Path:
@@ -108,11 +120,9 @@ def past_its_runtime(slurm, tmp_path_factory):
     profile = user_profile(tmp / "profile")
     text = (profile / "config.yaml").read_text()
     (profile / "config.yaml").write_text(text.replace("retries: 1 ", "retries: 0 "))
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work), "--profile",
-           str(profile), "--set-resources=ne_run:runtime=1", f"{FAULT_RUN}/generations.parquet",
-           "--configfile", str(config)]
     out = tmp / "snakemake.out"
-    with out.open("w") as sink, subprocess.Popen(cmd, stdout=sink, stderr=subprocess.STDOUT, cwd=ROOT) as run:
+    with started(work, "--profile", str(profile), "--set-resources=ne_run:runtime=1",
+                 f"{FAULT_RUN}/generations.parquet", config=config, out=out) as run:
         deadline = time.monotonic() + 300
         while not slurm.jobs() and run.poll() is None and time.monotonic() < deadline:
             time.sleep(0.5)
@@ -133,11 +143,10 @@ def cancelled_mid_run(slurm, past_its_runtime, tmp_path_factory):
     work = tmp / "slurm"
     work.mkdir()
     profile = user_profile(tmp / "profile")
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(work), "--profile",
-           str(profile), f"{FAULT_RUN}/generations.parquet", "--configfile", str(config)]
     out = tmp / "snakemake.out"
     cancelled: list[str] = []
-    with out.open("w") as sink, subprocess.Popen(cmd, stdout=sink, stderr=subprocess.STDOUT, cwd=ROOT) as run:
+    with started(work, "--profile", str(profile), f"{FAULT_RUN}/generations.parquet", config=config,
+                 out=out) as run:
 
         def cancel_after_the_checkpoint() -> None:
             checkpoint = work / FAULT_RUN / "checkpoint.pkl"
@@ -162,16 +171,14 @@ def tiny_local_and_on_slurm(slurm, one_search, past_its_runtime, cancelled_mid_r
     """The same targets run locally and through profiles/slurm, at once (the SLURM run mostly waits for
     the scheduler). Returns (local work dir, SLURM work dir, the SLURM run's seconds and output)."""
     local, work = tmp_path_factory.mktemp("local-tiny"), tmp_path_factory.mktemp("slurm-tiny")
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-d", str(local), "--cores", "2",
-           *TARGETS, "--configfile", str(one_search)]
-    with subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                          cwd=ROOT) as beside:
+    out = local / "snakemake.out"
+    with started(local, "--cores", "2", *TARGETS, config=one_search, out=out) as beside:
         profile = user_profile(tmp_path_factory.mktemp("profile"))
         start = time.monotonic()
         proc = snakemake(work, "--profile", str(profile), *TARGETS, config=one_search)
         seconds = time.monotonic() - start
-        _, err = beside.communicate(timeout=1800)
-    assert beside.returncode == 0, err[-4000:]
+        beside.wait(timeout=1800)
+    assert beside.returncode == 0, out.read_text()[-4000:]
     assert proc.returncode == 0, proc.stderr[-4000:]
     return local, work, seconds, proc.stdout + proc.stderr
 
